@@ -401,6 +401,59 @@ def side_view_figure(runs, path, times=None, y_slice=None, title=None):
     return _save(fig, path)
 
 
+def run_overview(run, path, count=5):
+    """One run at a glance (the demo's plot): side views at `count` instants from 0 to the end
+    above, the mixing entropy against time below with those instants marked."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+    times = list(run.particle_times)
+    if not times:
+        return None
+    wanted = [times[-1] * i / (count - 1) for i in range(count)] if count > 1 else [times[-1]]
+    indices = []
+    for t in wanted:
+        i = run.snapshot_index(t)
+        if i not in indices:
+            indices.append(i)
+    top = 0.0
+    for i in indices:
+        pos, _, _ = run.particles(i)
+        z = pos[np.isfinite(pos).all(axis=1), 2]
+        if len(z):
+            top = max(top, float(np.quantile(z, 0.99)))
+    Lx, _, Lz = run.domain
+    z_top = min(Lz, max(0.05 * Lz, 1.3 * top + run.length))
+    width = 1.6 * len(indices) + 0.8
+    views_h = min(6.0, 1.6 * z_top / Lx)
+    fig = plt.figure(figsize=(max(width, 6.5), views_h + 3.2))
+    grid = fig.add_gridspec(2, len(indices), height_ratios=[views_h, 2.6])
+    for j, i in enumerate(indices):
+        ax = fig.add_subplot(grid[0, j])
+        draw_side_view(ax, run, i, z_top=z_top)
+        ax.set_title("t = %.3g s" % run.particle_times[i], fontsize=8)
+        if j:
+            ax.set_yticklabels([])
+        else:
+            ax.set_ylabel("z [m]", fontsize=8)
+    ax = fig.add_subplot(grid[1, :])
+    t, s = run.series("mixing_entropy")
+    if t is not None:
+        ax.plot(t, s, color="C0", lw=1.4, label="mixing entropy")
+    for i in indices:
+        ax.axvline(run.particle_times[i], color="0.6", lw=0.7, ls=":")
+    _entropy_axes(ax, [run], run.threshold)
+    t95 = run.summary.get("t95_s")
+    if t95 is not None:
+        ax.plot([t95], [run.threshold], "o", color="C3", label="t95 = %.2f s" % t95)
+    ceiling = run.summary.get("random_mixture_entropy")
+    if ceiling:
+        ax.axhline(ceiling, color="C2", lw=0.8, ls="-.", label="random mixture (%.3f)" % ceiling)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle("%s: colour = initial layer (blue lower, orange upper)" % run.name, fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def _ordered(values):
     out = []
     for v in values:

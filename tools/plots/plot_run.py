@@ -3,8 +3,8 @@
 initial layer, and (runs with a fluid) the void-fraction histogram below z = 0.3 m.
 
 Usage: /usr/bin/python3 tools/plots/plot_run.py RESULTS [--out DIR] [--times T ...] [--z-max Z]
-Writes DIR/mixing_entropy.png, DIR/side_view.png and DIR/void_fraction.png (DIR defaults to
-RESULTS/plots) and prints the paths of the PNG files on stdout.
+Writes DIR/overview.png (side views above the mixing entropy), DIR/mixing_entropy.png,
+DIR/side_view.png and DIR/void_fraction.png (DIR defaults to RESULTS/plots) and prints the paths of the PNG files on stdout.
 Exit status 0, 1 on an error, 3 when numpy, h5py or matplotlib is missing.
 """
 import argparse
@@ -29,7 +29,8 @@ def main():
         print("error: %s: not a readable fluidbed results folder: %s" % (args.results, e), file=sys.stderr)
         return 1
     out = args.out or os.path.join(run.dir, "plots")
-    made = [fp.entropy_panels([run], os.path.join(out, "mixing_entropy.png"), title=run.name),
+    made = [fp.run_overview(run, os.path.join(out, "overview.png")),
+            fp.entropy_panels([run], os.path.join(out, "mixing_entropy.png"), title=run.name),
             fp.side_view_figure([run], os.path.join(out, "side_view.png"), times=args.times)]
     if run.has_fluid:
         made.append(fp.void_fraction_figure([run], os.path.join(out, "void_fraction.png"), z_max=args.z_max))
