@@ -9,7 +9,7 @@ namespace fluidbed {
 ParticleBlock read_particle_block(const nlohmann::json& case_json) {
   JsonReader in(case_json);
   ParticleBlock block;
-  const auto count = in.required_integer("/particles/count", Range{1.0, 4.0e9});
+  const auto count = in.required_integer("/particles/count", Range{0.0, 4.0e9});  // 0: an empty column
   const std::string shape = in.required_choice("/particles/shape", {"sphere", "spherocylinder"});
   const double d = in.required_number("/particles/diameter", kPositive);
   block.shape.kind = shape == "spherocylinder" ? ShapeKind::spherocylinder : ShapeKind::sphere;
@@ -59,7 +59,7 @@ ParticleStore store_from_case(const nlohmann::json& case_json) {
       continue;
     }
     for (const auto& item : list[k].items()) {
-      const std::vector<std::string> keys{"position", "velocity", "omega", "axis"};
+      const std::vector<std::string> keys{"position", "velocity", "omega", "axis", "colour"};
       bool known = false;
       for (const auto& key : keys) known = known || item.key() == key;
       if (!known) {
@@ -79,8 +79,16 @@ ParticleStore store_from_case(const nlohmann::json& case_json) {
         in.errors().add(at + "/axis: must be a non-zero vector");
       else
         store.axis[k] = axis / len;
-    } else if (list[k].contains("axis")) {
+    } else if (list[k].contains("axis") && in.vec3(at + "/axis", Vec3{0.0, 0.0, 1.0}) != Vec3{0.0, 0.0, 1.0}) {
+      // The schema fills its default axis (0, 0, 1) into every entry; any other axis is a mistake.
       in.errors().add(at + "/axis: spheres have no axis; leave it out");
+    }
+    if (list[k].contains("colour")) {
+      const auto& colour = list[k].at("colour");
+      if (!colour.is_number_integer() || colour.get<std::int64_t>() < 0 || colour.get<std::int64_t>() > 1)
+        in.errors().add(at + "/colour: expected 0 or 1");
+      else
+        store.colour[k] = static_cast<std::uint8_t>(colour.get<std::int64_t>());
     }
   }
   in.errors().throw_if_any();

@@ -85,13 +85,36 @@ void enable_hydrodynamics(ParticleStore& store) {
 
 namespace {
 template <class T>
-void gather(std::vector<T>& field, std::span<const std::uint32_t> order) {
+void gather(std::vector<T>& field, std::span<const std::uint32_t> order, std::vector<T>& scratch) {
   if (field.empty()) return;
-  std::vector<T> sorted(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = field[order[k]];
-  field.swap(sorted);
+  scratch.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = field[order[k]];
+  field.swap(scratch);
 }
 }  // namespace
+
+void permute(ParticleStore& store, std::span<const std::uint32_t> order, PermuteScratch& t) {
+  // Independent fields: gathered in parallel (deterministic, each field is one task).
+#pragma omp parallel sections
+  {
+#pragma omp section
+    { gather(store.id, order, t.id); gather(store.colour, order, t.colour); }
+#pragma omp section
+    gather(store.position, order, t.position);
+#pragma omp section
+    gather(store.velocity, order, t.velocity);
+#pragma omp section
+    gather(store.omega, order, t.omega);
+#pragma omp section
+    { gather(store.axis, order, t.axis); gather(store.angular_momentum, order, t.angular_momentum); }
+#pragma omp section
+    { gather(store.force, order, t.force); gather(store.torque, order, t.torque); }
+#pragma omp section
+    { gather(store.drag_beta, order, t.drag_beta); gather(store.fluid_velocity, order, t.fluid_velocity); }
+#pragma omp section
+    { gather(store.hydro_force, order, t.hydro_force); gather(store.hydro_torque, order, t.hydro_torque); }
+  }
+}
 
 void permute(ParticleStore& store, std::span<const std::uint32_t> order) {
   const std::size_t n = store.size();
@@ -102,26 +125,8 @@ void permute(ParticleStore& store, std::span<const std::uint32_t> order) {
     if (k >= n || seen[k]) throw std::invalid_argument("permute: order is not a permutation");
     seen[k] = 1;
   }
-  // Independent fields: gathered in parallel (deterministic, each field is one task).
-#pragma omp parallel sections
-  {
-#pragma omp section
-    { gather(store.id, order); gather(store.colour, order); }
-#pragma omp section
-    gather(store.position, order);
-#pragma omp section
-    gather(store.velocity, order);
-#pragma omp section
-    gather(store.omega, order);
-#pragma omp section
-    { gather(store.axis, order); gather(store.angular_momentum, order); }
-#pragma omp section
-    { gather(store.force, order); gather(store.torque, order); }
-#pragma omp section
-    { gather(store.drag_beta, order); gather(store.fluid_velocity, order); }
-#pragma omp section
-    { gather(store.hydro_force, order); gather(store.hydro_torque, order); }
-  }
+  PermuteScratch scratch;
+  permute(store, order, scratch);
 }
 
 std::vector<std::uint32_t> order_by_id(const ParticleStore& store) {

@@ -82,6 +82,18 @@ void enable_hydrodynamics(ParticleStore& store);
 //! `order` must be a permutation of 0..size()-1 (checked; std::invalid_argument otherwise).
 void permute(ParticleStore& store, std::span<const std::uint32_t> order);
 
+//! Buffers for repeated permutations without allocation (one per field; swapped with the field).
+struct PermuteScratch {
+  std::vector<std::int64_t> id;
+  std::vector<std::uint8_t> colour;
+  std::vector<Vec3> position, velocity, omega, axis, angular_momentum, force, torque;
+  std::vector<double> drag_beta;
+  std::vector<Vec3> fluid_velocity, hydro_force, hydro_torque;
+};
+//! As permute(store, order), reusing `scratch` (after the first call no memory is allocated).
+//! `order` must be a permutation of 0..size()-1; it is not checked here.
+void permute(ParticleStore& store, std::span<const std::uint32_t> order, PermuteScratch& scratch);
+
 //! The permutation that sorts the store by id (for output, which is always in id order).
 std::vector<std::uint32_t> order_by_id(const ParticleStore& store);
 

@@ -57,6 +57,12 @@ InitialBed generate(const Case& c, int threads) {
 
 InitialBed initial_bed(const Case& c, int threads) {
   const ParticleBlock block = read_particle_block(c.json());
+  if (block.count == 0 && !c.has("/particles/initial")) {  // an empty column (fluid verification)
+    InitialBed bed;
+    bed.particles = make_store(block.shape, block.density, 0);
+    bed.provenance = {{"source", "none"}};
+    return bed;
+  }
   if (c.has("/particles/initial/list")) {
     InitialBed bed;
     bed.particles = store_from_case(c.json());
