@@ -113,16 +113,24 @@ struct Soa3Ref {
 //! Spheres: a = x_j - x_i, v = v_i - v_j, w = omega_i + omega_j. Rods: a = the unit normal,
 //! delta the overlap, v = the relative contact velocity, arm_i/arm_j from the centres.
 struct ContactBatch {
-  static constexpr int kCapacity = 384;  //!< rows are added while they fit
+  int capacity = 0;  //!< list entries per batch; rows are added while they fit
+  // contacts (touching pairs)
   std::vector<std::int32_t> k, i, j;
   std::vector<double> delta;
   Soa3 a, v, w, dw, shear, roll, arm_i, arm_j, force, torque_i, torque_j;
-  ContactBatch() {
-    k.resize(kCapacity);
-    i.resize(kCapacity);
-    j.resize(kCapacity);
-    delta.resize(kCapacity);
-    for (Soa3* f : {&a, &v, &w, &dw, &shear, &roll, &arm_i, &arm_j, &force, &torque_i, &torque_j}) f->resize(kCapacity);
+  // rods: every list entry of the batch, for the vectorised segment distance
+  std::vector<std::int32_t> entry_i, entry_j, entry_k;
+  std::vector<double> entry_d2, entry_s;
+  Soa3 entry_r, entry_ui, entry_uj, entry_d;
+  ContactBatch() { reserve(384); }
+  void reserve(int n) {
+    if (n <= capacity) return;
+    capacity = n;
+    for (auto* v32 : {&k, &i, &j, &entry_i, &entry_j, &entry_k}) v32->resize(n);
+    for (auto* vd : {&delta, &entry_d2, &entry_s}) vd->resize(n);
+    for (Soa3* f : {&a, &v, &w, &dw, &shear, &roll, &arm_i, &arm_j, &force, &torque_i, &torque_j, &entry_r, &entry_ui,
+                    &entry_uj, &entry_d})
+      f->resize(n);
   }
 };
 
@@ -143,7 +151,12 @@ struct Engine::Impl {
   Plane planes[kWalls];
 
   Grid grid;
-  std::vector<std::int32_t> cell_of;      // per particle, scratch of the rebuild
+  // scratch of the rebuild, kept so that a rebuild allocates nothing once sizes have settled
+  std::vector<std::int32_t> cell_of;      // per particle
+  std::vector<std::uint32_t> order;       // new index -> old index
+  std::vector<std::int32_t> new_index, cell_fill;
+  PermuteScratch permute_scratch;
+  std::vector<std::vector<std::int32_t>> part_partner, part_count;
   std::vector<std::int32_t> cell_start;   // cells + 1
   // half list (CSR): partner j > i for pairs within pair_cutoff at the last rebuild
   std::vector<std::int32_t> pair_start, partner;
@@ -154,6 +167,10 @@ struct Engine::Impl {
   std::vector<std::uint8_t> wall_code, wall_touching;
   std::vector<Vec3> wall_shear, wall_roll;
   std::vector<Vec3> ref_position, ref_axis;  // at the last rebuild
+  // the lists before the last rebuild (old indices), for carrying histories over; storage reused
+  std::vector<std::int32_t> old_pair_start, old_partner, old_wall_start;
+  std::vector<std::uint8_t> old_touching, old_wall_code, old_wall_touching;
+  std::vector<Vec3> old_shear, old_roll, old_wall_shear, old_wall_roll;
 
   std::vector<std::int32_t> chunk;        // threads + 1 particle range boundaries
   std::vector<std::vector<Deferred>> deferred;
@@ -180,6 +197,57 @@ struct Engine::Impl {
 // ------------------------------------------------------------------------------------------------
 // Neighbour list
 
+namespace {
+
+//! Rows first..last of the half list. Particles are sorted by cell and cells numbered x fastest,
+//! so the forward neighbours of cell (x, y, z) form five contiguous index ranges: the rest of its
+//! own cell with cell x+1, cells x-1..x+1 of row y+1, and of rows y-1, y, y+1 in layer z+1. Every
+//! row comes out ascending (the history look-up relies on it).
+template <bool Rod>
+void build_rows(const Engine::Impl& e, const Vec3* x, const Vec3* u, double a, std::size_t first, std::size_t last,
+                std::vector<std::int32_t>& out, std::vector<std::int32_t>& count) {
+  const double cut2 = e.pair_cutoff * e.pair_cutoff, centre2 = e.centre_cutoff * e.centre_cutoff;
+  const int nx = e.grid.n[0], ny = e.grid.n[1], nz = e.grid.n[2];
+  const std::int32_t* cs = e.cell_start.data();
+  out.clear();
+  count.assign(last - first, 0);
+  for (std::size_t i = first; i < last; ++i) {
+    const Vec3 xi = x[i];
+    const int c = e.grid.cell(xi);
+    const int cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    const int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < nx ? cx + 1 : nx - 1;
+    // [begin, end) index ranges
+    std::int32_t ranges[5][2];
+    int nr = 0;
+    ranges[nr][0] = static_cast<std::int32_t>(i) + 1;
+    ranges[nr++][1] = cs[(cz * ny + cy) * nx + x1 + 1];
+    auto row = [&](int y, int z) {
+      if (y < 0 || y >= ny || z >= nz) return;
+      const int base = (z * ny + y) * nx;
+      ranges[nr][0] = cs[base + x0];
+      ranges[nr++][1] = cs[base + x1 + 1];
+    };
+    row(cy + 1, cz);
+    for (int y = cy - 1; y <= cy + 1; ++y) row(y, cz + 1);
+    const std::size_t before = out.size();
+    for (int r = 0; r < nr; ++r) {
+      for (std::int32_t j = ranges[r][0]; j < ranges[r][1]; ++j) {
+        const Vec3 d = x[j] - xi;
+        const double r2 = norm2(d);
+        if constexpr (!Rod) {
+          if (r2 < cut2) out.push_back(j);
+        } else if (r2 < centre2) {
+          const auto cp = closest_points(d, u[i], a, u[j], a);
+          if (norm2(d + cp.t * u[j] - cp.s * u[i]) < cut2) out.push_back(j);
+        }
+      }
+    }
+    count[i - first] = static_cast<std::int32_t>(out.size() - before);
+  }
+}
+
+}  // namespace
+
 void Engine::Impl::rebuild() {
   const auto t0 = Clock::now();
   const std::size_t N = size();
@@ -191,98 +259,49 @@ void Engine::Impl::rebuild() {
   cell_start.assign(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < N; ++i) ++cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
   for (int c = 0; c < ncells; ++c) cell_start[c + 1] += cell_start[c];
-  std::vector<std::uint32_t> order(N);
-  {
-    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < N; ++i) order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  order.resize(N);
+  cell_fill.assign(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < N; ++i) order[cell_fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   for (int c = 0; c < ncells; ++c) {
     const auto b = order.begin() + cell_start[c], e = order.begin() + cell_start[c + 1];
     if (e - b > 1) std::sort(b, e, [&](std::uint32_t x, std::uint32_t y) { return store.id[x] < store.id[y]; });
   }
-  std::vector<std::int32_t> new_index(N);
+  new_index.resize(N);
   for (std::size_t k = 0; k < N; ++k) new_index[order[k]] = static_cast<std::int32_t>(k);
 
-  // 2. Histories of the touching contacts, in new indices.
-  struct PairRecord {
-    std::int32_t i, j;
-    Vec3 shear, roll;
-  };
-  struct WallRecord {
-    std::int32_t i;
-    std::uint8_t code;
-    Vec3 shear, roll;
-  };
-  std::vector<PairRecord> pair_records;
-  std::vector<WallRecord> wall_records;
+  // 2. Keep the old lists and histories (in old indices) for the carry-over; their storage is
+  //    reused by the new lists.
   const bool has_roll = params.contact.rolling_model == RollingModel::epsd2;
-  if (!pair_start.empty()) {
-    for (std::size_t i = 0; i < N; ++i)
-      for (std::int32_t k = pair_start[i]; k < pair_start[i + 1]; ++k)
-        if (touching[k])
-          pair_records.push_back({new_index[i], new_index[partner[k]], shear[k], has_roll ? roll[k] : Vec3{}});
-    for (std::size_t i = 0; i < N; ++i)
-      for (std::int32_t k = wall_start[i]; k < wall_start[i + 1]; ++k)
-        if (wall_touching[k])
-          wall_records.push_back({new_index[i], wall_code[k], wall_shear[k], has_roll ? wall_roll[k] : Vec3{}});
-  }
+  const bool carry = !pair_start.empty();
+  old_pair_start.swap(pair_start);
+  old_partner.swap(partner);
+  old_touching.swap(touching);
+  old_shear.swap(shear);
+  old_roll.swap(roll);
+  old_wall_start.swap(wall_start);
+  old_wall_code.swap(wall_code);
+  old_wall_touching.swap(wall_touching);
+  old_wall_shear.swap(wall_shear);
+  old_wall_roll.swap(wall_roll);
 
   // 3. Sort the store.
-  permute(store, order);
+  permute(store, order, permute_scratch);
 
-  // 4. Pair list: same cell (j > i) and the 13 forward cells of the 27-cell stencil.
+  // 4. Pair list (half): the particles after i in its own and the 13 forward cells.
   const Vec3* x = store.position.data();
   const Vec3* u = rod ? store.axis.data() : nullptr;
-  const double cut2 = pair_cutoff * pair_cutoff, centre2 = centre_cutoff * centre_cutoff;
   const double a = half_segment;
-  const int nx = grid.n[0], ny = grid.n[1], nz = grid.n[2];
   const int T = threads;
-  std::vector<std::vector<std::int32_t>> part_partner(T);
-  std::vector<std::vector<std::int32_t>> part_count(T);
+  part_partner.resize(T);
+  part_count.resize(T);
   std::vector<std::size_t> range(T + 1);
   for (int t = 0; t <= T; ++t) range[t] = N * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
 #pragma omp parallel for schedule(static, 1) num_threads(T)
   for (int t = 0; t < T; ++t) {
-    auto& out = part_partner[t];
-    auto& count = part_count[t];
-    out.clear();
-    count.assign(range[t + 1] - range[t], 0);
-    for (std::size_t i = range[t]; i < range[t + 1]; ++i) {
-      const Vec3 xi = x[i];
-      const int c = grid.cell(xi);
-      const int cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
-      const std::size_t before = out.size();
-      auto consider = [&](std::int32_t j) {
-        const Vec3 d = x[j] - xi;
-        const double r2 = norm2(d);
-        if (!rod) {
-          if (r2 < cut2) out.push_back(j);
-        } else if (r2 < centre2) {
-          const auto cp = closest_points(d, u[i], a, u[j], a);
-          if (norm2(d + cp.t * u[j] - cp.s * u[i]) < cut2) out.push_back(j);
-        }
-      };
-      for (std::int32_t j = static_cast<std::int32_t>(i) + 1; j < cell_start[c + 1]; ++j) consider(j);
-      for (int dz = 0; dz <= 1; ++dz) {
-        const int z = cz + dz;
-        if (z >= nz) break;
-        for (int dy = -1; dy <= 1; ++dy) {
-          if (dz == 0 && dy < 0) continue;
-          const int y = cy + dy;
-          if (y < 0 || y >= ny) continue;
-          for (int dx = -1; dx <= 1; ++dx) {
-            if (dz == 0 && dy == 0 && dx <= 0) continue;
-            const int xx = cx + dx;
-            if (xx < 0 || xx >= nx) continue;
-            const int cc = (z * ny + y) * nx + xx;
-            for (std::int32_t j = cell_start[cc]; j < cell_start[cc + 1]; ++j) consider(j);
-          }
-        }
-      }
-      // cells are visited in increasing index and particles are sorted by cell, so every row is
-      // ascending (the history look-up relies on it)
-      count[i - range[t]] = static_cast<std::int32_t>(out.size() - before);
-    }
+    if (rod)
+      build_rows<true>(*this, x, u, a, range[t], range[t + 1], part_partner[t], part_count[t]);
+    else
+      build_rows<false>(*this, x, u, a, range[t], range[t + 1], part_partner[t], part_count[t]);
   }
   pair_start.assign(N + 1, 0);
   for (int t = 0; t < T; ++t)
@@ -294,6 +313,9 @@ void Engine::Impl::rebuild() {
   touching.assign(M, 0);
   shear.assign(M, Vec3{});
   if (has_roll) roll.assign(M, Vec3{});
+  int longest = 0;
+  for (std::size_t i = 0; i < N; ++i) longest = std::max(longest, pair_start[i + 1] - pair_start[i]);
+  for (auto& b : batches) b.reserve(longest);
 
   // 5. Wall candidates.
   wall_start.assign(N + 1, 0);
@@ -317,26 +339,35 @@ void Engine::Impl::rebuild() {
   if (has_roll) wall_roll.assign(wall_code.size(), Vec3{});
 
   // 6. Histories carried over (a touching pair is always within the cutoff, so it is found).
-  for (auto& r : pair_records) {
-    if (r.i > r.j) {
-      std::swap(r.i, r.j);
-      r.shear = -r.shear;
-      r.roll = -r.roll;
-    }
-    const auto b = partner.begin() + pair_start[r.i], e = partner.begin() + pair_start[r.i + 1];
-    const auto it = std::lower_bound(b, e, r.j);
-    if (it == e || *it != r.j) continue;
-    const auto k = it - partner.begin();
-    touching[k] = 1;
-    shear[k] = r.shear;
-    if (has_roll) roll[k] = r.roll;
-  }
-  for (const auto& r : wall_records) {
-    for (std::int32_t k = wall_start[r.i]; k < wall_start[r.i + 1]; ++k) {
-      if (wall_code[k] != r.code) continue;
-      wall_touching[k] = 1;
-      wall_shear[k] = r.shear;
-      if (has_roll) wall_roll[k] = r.roll;
+  if (carry) {
+    for (std::size_t io = 0; io < N; ++io) {
+      for (std::int32_t ko = old_pair_start[io]; ko < old_pair_start[io + 1]; ++ko) {
+        if (!old_touching[ko]) continue;
+        std::int32_t i = new_index[io], j = new_index[old_partner[ko]];
+        Vec3 sh = old_shear[ko], ro = has_roll ? old_roll[ko] : Vec3{};
+        if (i > j) {  // the pair changed order: the histories are seen from the other particle
+          std::swap(i, j);
+          sh = -sh;
+          ro = -ro;
+        }
+        const auto b = partner.begin() + pair_start[i], e = partner.begin() + pair_start[i + 1];
+        const auto it = std::lower_bound(b, e, j);
+        if (it == e || *it != j) continue;
+        const auto k = it - partner.begin();
+        touching[k] = 1;
+        shear[k] = sh;
+        if (has_roll) roll[k] = ro;
+      }
+      const std::int32_t i = new_index[io];
+      for (std::int32_t ko = old_wall_start[io]; ko < old_wall_start[io + 1]; ++ko) {
+        if (!old_wall_touching[ko]) continue;
+        for (std::int32_t k = wall_start[i]; k < wall_start[i + 1]; ++k) {
+          if (wall_code[k] != old_wall_code[ko]) continue;
+          wall_touching[k] = 1;
+          wall_shear[k] = old_wall_shear[ko];
+          if (has_roll) wall_roll[k] = old_wall_roll[ko];
+        }
+      }
     }
   }
 
@@ -445,7 +476,7 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
   Vec3* F = s.force.data();
   Vec3* T = s.torque.data();
   const double R = e.radius, a = e.half_segment, dt = e.params.dt;
-  const double contact2 = 4.0 * R * R, large2 = R * R, centre2 = (2.0 * R + 2.0 * a) * (2.0 * R + 2.0 * a);
+  const double contact2 = 4.0 * R * R, large2 = R * R;
   const double tiny = 1e-12 * R;
   const bool limit = e.params.contact.limit_normal_force;
   const ContactLaw& pl = e.laws.pair;
@@ -460,11 +491,18 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
   auto& deferred = e.deferred[c];
   deferred.clear();
   ContactBatch& batch = e.batches[c];
+  const int capacity = batch.capacity;
   const Soa3Ref ba(batch.a), bv(batch.v), bw(batch.w), bdw(batch.dw), bshear(batch.shear), broll(batch.roll),
       barm_i(batch.arm_i), barm_j(batch.arm_j), bforce(batch.force), btorque_i(batch.torque_i), btorque_j(batch.torque_j);
+  const Soa3Ref er(batch.entry_r), eui(batch.entry_ui), euj(batch.entry_uj), ed(batch.entry_d);
   std::int32_t* __restrict bk = batch.k.data();
   std::int32_t* __restrict bi = batch.i.data();
   std::int32_t* __restrict bj = batch.j.data();
+  std::int32_t* __restrict eik = batch.entry_k.data();
+  std::int32_t* __restrict eii = batch.entry_i.data();
+  std::int32_t* __restrict eij = batch.entry_j.data();
+  double* __restrict ed2 = batch.entry_d2.data();
+  double* __restrict es = batch.entry_s.data();
   double* __restrict bdelta = batch.delta.data();
   Vec3 no_roll;
 
@@ -475,17 +513,16 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
   std::int32_t row = begin;
   while (row < end) {
     // 1. gather the touching pairs of as many rows as fit
-    int n = 0;
+    int n = 0, m = 0;  // contacts, list entries
     const std::int32_t first_row = row;
-    for (; row < end && n + (start[row + 1] - start[row]) <= ContactBatch::kCapacity; ++row) {
+    for (; row < end && m + (start[row + 1] - start[row]) <= capacity; ++row) {
       const std::int32_t i = row;
-      const Vec3 xi = x[i], vi = v[i], wi = w[i];
-      Vec3 ui;
-      if constexpr (Rod) ui = u[i];
-      for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
-        const std::int32_t j = partner[k];
-        const Vec3 r = x[j] - xi;
-        if constexpr (!Rod) {
+      const Vec3 xi = x[i];
+      if constexpr (!Rod) {
+        const Vec3 vi = v[i], wi = w[i];
+        for (std::int32_t k = start[i]; k < start[i + 1]; ++k, ++m) {
+          const std::int32_t j = partner[k];
+          const Vec3 r = x[j] - xi;
           const double r2 = norm2(r);
           if (r2 >= contact2) {
             forget<Rolling>(touching[k], shear[k], roll + k);
@@ -495,39 +532,66 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
           ba.put(n, r);
           bv.put(n, vi - v[j]);
           bw.put(n, wi + w[j]);
-        } else {
-          const Vec3 uj = u[j];
-          double d2 = contact2;
-          SegmentParameters cp;
-          Vec3 d;
-          if (norm2(r) < centre2) {
-            cp = closest_points(r, ui, a, uj, a);
-            d = r + cp.t * uj - cp.s * ui;
-            d2 = norm2(d);
-          }
-          if (d2 >= contact2) {
-            forget<Rolling>(touching[k], shear[k], roll + k);
-            continue;
-          }
-          const double dist = std::sqrt(d2);
-          Vec3 nn;
-          if (dist > tiny) {
-            nn = d * (1.0 / dist);
-          } else {  // axes intersect: normal to both axes, else along the centres, else any
-            const Vec3 c2 = cross(ui, uj);
-            const double lc = norm(c2), lr = norm(r);
-            nn = lc > 1e-9 ? c2 / lc : (lr > tiny ? r / lr : any_normal(ui));
-          }
-          const double delta = 2.0 * R - dist;
-          large += delta > R;
-          const Vec3 arm_i = cp.s * ui + (R - 0.5 * delta) * nn, arm_j = arm_i - r;
-          ba.put(n, nn);
-          bdelta[n] = delta;
-          bv.put(n, vi + cross(wi, arm_i) - v[j] - cross(w[j], arm_j));
-          barm_i.put(n, arm_i);
-          barm_j.put(n, arm_j);
+          bdw.put(n, wi - w[j]);
+          bshear.put(n, shear[k]);
+          broll.put(n, Rolling == RollingModel::epsd2 ? roll[k] : no_roll);
+          bk[n] = k;
+          bi[n] = i;
+          bj[n] = j;
+          ++n;
         }
-        bdw.put(n, wi - w[j]);
+      } else {
+        const Vec3 ui = u[i];
+        for (std::int32_t k = start[i]; k < start[i + 1]; ++k, ++m) {
+          const std::int32_t j = partner[k];
+          er.put(m, x[j] - xi);
+          eui.put(m, ui);
+          euj.put(m, u[j]);
+          eik[m] = k;
+          eii[m] = i;
+          eij[m] = j;
+        }
+      }
+    }
+    if constexpr (Rod) {
+      // 1b. segment distances of every entry, vectorised (branch-free closest_points)
+#pragma omp simd
+      for (int q = 0; q < m; ++q) {
+        const Vec3 r = er.get(q), ui = eui.get(q), uj = euj.get(q);
+        const SegmentParameters cp = closest_points(r, ui, a, uj, a);
+        const Vec3 d = r + cp.t * uj - cp.s * ui;
+        ed.put(q, d);
+        ed2[q] = norm2(d);
+        es[q] = cp.s;
+      }
+      // 1c. the touching entries become contacts
+      for (int q = 0; q < m; ++q) {
+        const std::int32_t k = eik[q], i = eii[q], j = eij[q];
+        const double d2 = ed2[q];
+        if (d2 >= contact2) {
+          forget<Rolling>(touching[k], shear[k], roll + k);
+          continue;
+        }
+        const Vec3 r = er.get(q), ui = eui.get(q), d = ed.get(q);
+        const double dist = std::sqrt(d2);
+        Vec3 nn;
+        if (dist > tiny) {
+          nn = d * (1.0 / dist);
+        } else {  // axes intersect: normal to both axes, else along the centres, else any
+          const Vec3 c2 = cross(ui, euj.get(q));
+          const double lc = norm(c2), lr = norm(r);
+          nn = lc > 1e-9 ? c2 / lc : (lr > tiny ? r / lr : any_normal(ui));
+        }
+        const double delta = 2.0 * R - dist;
+        large += delta > R;
+        const Vec3 arm_i = es[q] * ui + (R - 0.5 * delta) * nn, arm_j = arm_i - r;
+        const Vec3 wi = w[i], wj = w[j];
+        ba.put(n, nn);
+        bdelta[n] = delta;
+        bv.put(n, v[i] + cross(wi, arm_i) - v[j] - cross(wj, arm_j));
+        barm_i.put(n, arm_i);
+        barm_j.put(n, arm_j);
+        bdw.put(n, wi - wj);
         bshear.put(n, shear[k]);
         broll.put(n, Rolling == RollingModel::epsd2 ? roll[k] : no_roll);
         bk[n] = k;
