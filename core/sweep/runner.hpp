@@ -59,7 +59,8 @@ struct RunnerOptions {
 
 //! What happened to one run in this invocation.
 struct RunOutcome {
-  std::string action;            //!< "skipped", "ran", "resumed", "refused", "interrupted", "not run"
+  std::string action;            //!< "skipped", "ran", "resumed", "refused", "interrupted", "not run",
+                                 //!< "report" (compare --report: nothing was run)
   std::optional<int> exit_code;  //!< of the `fluidbed run` process (128 + signal if killed)
   std::string error;             //!< why it failed: its last error line, or why it was refused
 };

@@ -147,6 +147,8 @@ ojson table_rows(const Sweep& sweep, const fs::path& out, const std::vector<RunO
       status = "stopped";
     else if (outcome.exit_code && *outcome.exit_code != 0)
       status = "failed";
+    else if (folder_status == "running" && outcome.action == "report")
+      status = "unfinished";  // --report: the run may still be going, or was stopped; it resumes
     else if (folder_status == "running")
       status = "stopped";
     std::string error = outcome.error;
@@ -240,7 +242,7 @@ std::string table_markdown(const Sweep& sweep, const fs::path& out, const ojson&
     std::string status = row["status"].get<std::string>();
     if (status == "finished" && row["action"] == "skipped") status += " (earlier)";
     if (status == "finished" && row["action"] == "resumed") status += " (resumed)";
-    if (status == "stopped" || status == "not run") {
+    if (status == "stopped" || status == "not run" || status == "unfinished") {
       if (row["simulated_time_s"].is_number() && row["end_time_s"].is_number())
         status += " at t = " + fmt(row["simulated_time_s"], "%.4g") + " of " + fmt(row["end_time_s"], "%.4g") + " s";
     }

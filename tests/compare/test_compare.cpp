@@ -354,6 +354,18 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
   CHECK(table["long_e"]["simulated_time_s"].get<double>() < 0.15);
   CHECK_THAT(read_text_file(temp.root / "bg.err"), Catch::Contains("the next compare resumes"));
 
+  // --report: the table of what the folder holds now; nothing runs, nothing is resumed.
+  const std::string summary_before = read_text_file(run / "summary.json");
+  const Result rep = run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir);
+  INFO(rep.err);
+  CHECK(rep.rc == 1);  // not every run finished
+  table = rows(out);
+  CHECK(table["long_e"]["status"] == "unfinished");
+  CHECK(table["long_e"]["action"] == "report");
+  CHECK_THAT(rep.out, Catch::Contains("unfinished at t = "));
+  CHECK(read_text_file(run / "summary.json") == summary_before);
+  CHECK(run_fluidbed({"compare", "sweep.json", "--report", "--dry-run"}, dir).rc == 2);
+
   const Result r = run_fluidbed({"compare", "sweep.json", "--threads", "1", "--no-plots"}, dir);
   INFO(r.err);
   CHECK(r.rc == 0);

@@ -1,9 +1,10 @@
-// `fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run] [--no-plots]`
+// `fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]`
 //                                                                                 (DESIGN.md §4)
 // Runs the runs of a sweep file (docs/study.md) as separate `fluidbed run` processes, J at a time,
 // skipping finished ones and resuming unfinished ones; writes the table (OUT/table.{csv,md},
 // OUT/compare.json) and the plots (OUT/plots/, tools/plots/plot_sweep.py with /usr/bin/python3),
-// and prints the Markdown table on stdout. Exit status: 0 every run finished, 1 some did not (the
+// and prints the Markdown table on stdout. --report runs nothing: the table and plots of what the
+// folders hold now (a sweep in progress, or one stopped to be resumed later). Exit status: 0 every run finished, 1 some did not (the
 // table says which and why), 2 a bad sweep file or usage.
 #include <spawn.h>
 #include <sys/wait.h>
@@ -94,10 +95,10 @@ int make_plots(const fs::path& exe, const fs::path& out) {
 int cmd_compare(const Tokens& tokens) {
   const ArgSpec spec{"compare",
                      {"--out", "--jobs", "--threads"},
-                     {"--dry-run", "--no-plots"},
+                     {"--dry-run", "--report", "--no-plots"},
                      1,
                      1,
-                     "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run] [--no-plots]"};
+                     "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]"};
   const Args args(spec, tokens);
   const long jobs = args.integer("--jobs", 1);
   if (jobs < 1 || jobs > 1024) throw InputError("fluidbed compare --jobs: expected 1 to 1024, got " + std::to_string(jobs));
@@ -111,6 +112,8 @@ int cmd_compare(const Tokens& tokens) {
   const sweep::Sweep s = sweep::load_sweep(args.positional()[0]);
   const fs::path out = args.value("--out") ? fs::path(*args.value("--out")) : fs::path("runs") / s.name;
 
+  if (args.flag("--dry-run") && args.flag("--report"))
+    throw InputError("fluidbed compare: --dry-run and --report exclude each other (the plan, or the table of what ran)");
   if (args.flag("--dry-run")) {
     const auto lines = sweep::dry_run(s, out);
     bool invalid = false;
@@ -133,7 +136,9 @@ int cmd_compare(const Tokens& tokens) {
     spdlog::warn("compare: {} jobs x {} threads = {} exceeds the {} cores available; the runs will compete for them",
                  options.jobs, options.threads, options.jobs * options.threads, cores);
 
-  const auto outcomes = sweep::run_sweep(s, options);
+  const bool report = args.flag("--report");
+  const auto outcomes = report ? std::vector<sweep::RunOutcome>(s.runs.size(), sweep::RunOutcome{"report", std::nullopt, ""})
+                               : sweep::run_sweep(s, options);
   const auto rows = sweep::table_rows(s, out, outcomes);
   sweep::write_tables(s, out, rows);
   std::size_t finished = 0;
