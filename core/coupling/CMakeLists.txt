@@ -1,5 +1,6 @@
-# Grid side of the coupling: void fraction and exchange deposition, interpolation to particles.
-# (The per-step closure evaluation and the coupling loop are added here by the coupling work.)
+# The coupling: void fraction and exchange deposition, interpolation to particles (the grid
+# kernels), the closure evaluation per fluid step, and the coupling stages of the run driver
+# (deposition -> fluid step -> interpolation -> closures, verification measures).
 fluidbed_add_core_module(coupling
-  SOURCES deposition.cpp interpolation.cpp
-  DEPENDS fluidbed_fluid fluidbed_particles fluidbed_common OpenMP::OpenMP_CXX)
+  SOURCES deposition.cpp interpolation.cpp closure_evaluation.cpp stages.cpp verification.cpp
+  DEPENDS fluidbed_fluid fluidbed_registry fluidbed_case fluidbed_io fluidbed_particles fluidbed_common OpenMP::OpenMP_CXX)

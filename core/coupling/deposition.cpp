@@ -423,6 +423,54 @@ void Deposition::scatter(const ParticleStore& store, std::span<const Vec3> lift)
 }
 
 template <class Kernel>
+void Deposition::gather_fast(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const {
+  const fluid::Grid& g = grid_;
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  Kernel kernel{};
+  kernel.g = &g;
+  if constexpr (std::is_same_v<Kernel, DividedKernel>)
+    kernel.setup(divided_radii(shape_.radius()));
+  else if constexpr (std::is_same_v<Kernel, SatelliteKernel>)
+    kernel.setup(points_);
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < store.size(); ++p) {
+    Block b;
+    kernel.block(store, p, b);
+    const int ix = clamp_index(b.f[0], nx), iy = clamp_index(b.f[1], ny), iz = clamp_index(b.f[2], nz);
+    const std::size_t c0 = g.cell(ix, iy, iz);
+    const std::size_t step[3] = {std::size_t(clamp_index(b.f[0] + 1, nx) - ix),
+                                 std::size_t(clamp_index(b.f[1] + 1, ny) - iy) * nx,
+                                 std::size_t(clamp_index(b.f[2] + 1, nz) - iz) * nx * ny};
+    Vec3 sum;
+    for (int bz = 0; bz < b.span[2]; ++bz)
+      for (int by = 0; by < b.span[1]; ++by)
+        for (int bx = 0; bx < b.span[0]; ++bx)
+          sum += b.w[bx + 2 * by + 4 * bz] * values[c0 + bx * step[0] + by * step[1] + bz * step[2]];
+    out[p] = sum;
+  }
+}
+
+void Deposition::gather(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const {
+  if (values.size() != grid_.cells() || out.size() != store.size())
+    throw std::invalid_argument("coupling::Deposition::gather: " + std::to_string(values.size()) + " cell values for " +
+                                std::to_string(grid_.cells()) + " cells, " + std::to_string(out.size()) +
+                                " outputs for " + std::to_string(store.size()) + " particles");
+  if (!fast_) {
+    for (std::size_t p = 0; p < store.size(); ++p) {
+      Vec3 sum;
+      for (const auto& [c, w] : stencil(store, p).cells) sum += w * values[c];
+      out[p] = sum;
+    }
+  } else if (config_.scheme == VoidFractionScheme::divided) {
+    gather_fast<DividedKernel>(store, values, out);
+  } else if (config_.scheme == VoidFractionScheme::satellite) {
+    gather_fast<SatelliteKernel>(store, values, out);
+  } else {
+    gather_fast<CentroidKernel>(store, values, out);
+  }
+}
+
+template <class Kernel>
 void Deposition::dispatch(const ParticleStore& store, const Request& r) {
   const bool lift = !r.lift.empty();
   if (lift && r.solids_flux)

@@ -80,6 +80,12 @@ class Deposition {
   DepositionStats deposit(const ParticleStore& store, fluid::Exchange& out, const Request& request);
   DepositionStats deposit(const ParticleStore& store, fluid::Exchange& out) { return deposit(store, out, Request{}); }
 
+  //! The transpose of the deposition: out[p] = sum_c w_pc values[c] with the same weights w_pc
+  //! (values: one per cell). Used for the pressure-gradient force, so that the particles get
+  //! exactly the discrete (1 - eps) G p' the gas momentum leaves them (stages.cpp). Each output
+  //! depends only on its particle: the same bits for any thread count.
+  void gather(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const;
+
   //! The stencil of particle p, by the general per-point algorithm (tests, diagnostics).
   ParticleStencil stencil(const ParticleStore& store, std::size_t p) const;
 
@@ -93,6 +99,8 @@ class Deposition {
  private:
   template <class Kernel>
   void dispatch(const ParticleStore& store, const Request& request);
+  template <class Kernel>
+  void gather_fast(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const;
   template <class Kernel, bool Lift, bool Flux>
   void scatter(const ParticleStore& store, std::span<const Vec3> lift);
   void scatter_general(const ParticleStore& store, std::span<const Vec3> lift);

@@ -16,10 +16,12 @@
 #include "common/errors.hpp"
 #include "common/files.hpp"
 #include "common/log.hpp"
+#include "coupling/stages.hpp"
 #include "dem/engine.hpp"
 #include "io/manifest.hpp"
 #include "io/results.hpp"
 #include "io/state_file.hpp"
+#include "registry/registry.hpp"
 #include "run/bed.hpp"
 #include "run/checkpoint.hpp"
 
@@ -196,6 +198,36 @@ struct StageClock {
       if (!fixed.contains(name) && t.is_number()) s.coupling[name] = t.get<double>();
     return s;
   }
+};
+
+//! The DEM engine, or for an empty column (/particles/count 0, a fluid-only verification case) a
+//! step counter with the same interface, since the engine needs particles.
+class Dem {
+ public:
+  Dem(const dem::Parameters& params, ParticleStore& store) : dt_(params.dt) {
+    if (store.size() > 0) engine_ = std::make_unique<dem::Engine>(params, store);
+  }
+  void step(std::int64_t count) { engine_ ? engine_->step(count) : void(steps_ += count); }
+  void force_rebuild() { if (engine_) engine_->force_rebuild(); }
+  std::int64_t step_count() const { return engine_ ? engine_->step_count() : steps_; }
+  double time() const { return engine_ ? engine_->time() : static_cast<double>(steps_) * dt_; }
+  double kinetic_energy() const { return engine_ ? engine_->kinetic_energy() : 0.0; }
+  double max_speed() const { return engine_ ? engine_->max_speed() : 0.0; }
+  const dem::Statistics& statistics() const { return engine_ ? engine_->statistics() : empty_; }
+  std::string describe() const { return engine_ ? engine_->describe() : "dem: no particles (an empty column)"; }
+  dem::ContactState export_state() const {
+    if (engine_) return engine_->export_state();
+    dem::ContactState s;
+    s.step = steps_;
+    return s;
+  }
+  void import_state(const dem::ContactState& state) { engine_ ? engine_->import_state(state) : void(steps_ = state.step); }
+
+ private:
+  double dt_;
+  std::unique_ptr<dem::Engine> engine_;
+  std::int64_t steps_ = 0;
+  dem::Statistics empty_;
 };
 
 class Simulation {
@@ -532,7 +564,7 @@ class Simulation {
   Schedule schedule_;
   std::vector<double> stage_time_;  // wall time of each coupling stage, this session
   dem::Parameters params_;
-  dem::Engine engine_;
+  Dem engine_;
   Clock::time_point session_start_;
   double wall_before_ = 0.0;
   StageClock before_, stage_;
@@ -592,9 +624,10 @@ std::filesystem::path default_results_dir(const std::filesystem::path& case_file
 }
 
 RunResult run_case(const RunOptions& options) {
-  // Everything that can be checked is checked before the first file is written.
-  const Case c = load_case(options.case_file, options.overrides);
-  if (!options.stages) require_dem_only(c);
+  // Everything that can be checked is checked before the first file is written; the models are
+  // checked against the plugin registry (names, parameters, the shape they accept).
+  const Case c = load_case(options.case_file, options.overrides, &plugin_registry());
+  const StageFactory make_stages = options.stages ? options.stages : coupling::stage_factory();
   make_schedule(c, false);
   const int threads = choose_threads(options.threads);
   const std::filesystem::path dir = options.out.value_or(default_results_dir(options.case_file));
@@ -604,8 +637,7 @@ RunResult run_case(const RunOptions& options) {
   spdlog::info("fluidbed run {} -> {}", options.case_file.string(), dir.string());
   omp_set_num_threads(threads);
   InitialBed bed = initial_bed(c, threads);
-  std::vector<std::unique_ptr<CouplingStage>> stages;
-  if (options.stages) stages = options.stages(c, bed.particles);
+  std::vector<std::unique_ptr<CouplingStage>> stages = make_stages(c, bed.particles);
   if (stages.empty()) require_dem_only(c);
 
   io::ResultsFolder out(dir, make_header(c, bed.particles, stages));
@@ -650,7 +682,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
     throw InputError((dir / io::names::case_json).string() + ": not valid JSON: " + e.what());
   }
   const Case c(merged, dir / io::names::case_json, {}, {dir / io::names::case_json});
-  if (!stage_factory) require_dem_only(c);
+  const StageFactory make_stages = stage_factory ? stage_factory : coupling::stage_factory();
   nlohmann::json manifest;
   try {
     manifest = nlohmann::json::parse(read_text_file(dir / io::names::manifest));
@@ -672,7 +704,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
 
   std::vector<std::unique_ptr<CouplingStage>> stages;
   ParticleStore particles = cp.particles;
-  if (stage_factory) stages = stage_factory(c, particles);
+  stages = make_stages(c, particles);
   if (stages.empty()) require_dem_only(c);
   // The checkpoint's hydrodynamic terms win over what a stage set up when it was made (they drive
   // the next DEM sub-cycle and are part of the state).

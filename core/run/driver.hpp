@@ -31,8 +31,8 @@ struct RunOptions {
   std::optional<int> threads;                   //!< default: OpenMP's (OMP_NUM_THREADS or the cores)
   std::vector<std::string> command_line;        //!< for the manifest
   std::optional<bool> progress_on_terminal;     //!< default: whether stderr is a terminal
-  //! Builds the coupling stages (the fluid and the coupling). Empty, or making no stage: a DEM-only
-  //! run, and a case with /fluid is refused.
+  //! Builds the coupling stages. Empty: the standard coupling (coupling/stages.hpp), which makes
+  //! none for a DEM-only case. A factory that makes no stage for a case with /fluid: refused.
   StageFactory stages;
 };
 

@@ -1,0 +1,602 @@
+#include "coupling/stages.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include "common/errors.hpp"
+#include "common/log.hpp"
+#include "coupling/pipeline.hpp"
+#include "io/hdf5.hpp"
+
+namespace fluidbed::coupling {
+namespace {
+
+std::string g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string cells_text(const fluid::Grid& grid) {
+  return std::to_string(grid.nx()) + " x " + std::to_string(grid.ny()) + " x " + std::to_string(grid.nz());
+}
+
+nlohmann::json vec_json(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+//! G_z p' on the inlet face of bottom cell c [Pa/m]. The inlet faces carry a prescribed flux and
+//! no momentum equation, so the bottom half of each bottom cell, [0, dz/2], belongs to no momentum
+//! control volume of the gas: the drag of the particles there is balanced by the pressure on the
+//! inlet plane. The steady momentum balance of that half cell, Eq. 7 without the gas inertia and
+//! the viscous stress (below 0.1 Pa over the half cell at the study's rates),
+//!   -eps_0 G_in = K_0 w_in - S_0,z - f_0,z,
+//! gives the gradient there.
+double inlet_gradient(const Pipeline& p, int i, int j) {
+  const fluid::Grid& g = p.solver.grid();
+  const fluid::Exchange& ex = p.exchange;
+  const std::size_t c = g.cell(i, j, 0);
+  const double w_in = p.solver.w()[g.zface(i, j, 0)];
+  const double f = ex.f_explicit.empty() ? 0.0 : ex.f_explicit[c].z;
+  return -(ex.K[c] * w_in - ex.S[c].z - f) / ex.eps[c];
+}
+
+//! Cell-centred G p' [Pa/m]: per axis the mean of the cell's two faces, with 0 on the side walls
+//! (no momentum equation there), inlet_gradient on the inlet faces and the outlet faces' own.
+//! Summed with the deposition weights, sum_p V_p sum_c w_pc G_c = sum_c V (1 - eps_c) G_c equals
+//! sum_f V (1 - eps_f) G_f over the gas momentum control volumes (eps_f the mean of the two
+//! cells, as in the gas) plus the inlet half cells: the particles get exactly the share of the
+//! pressure drop that the gas momentum leaves them (unclipped cells).
+void cell_pressure_gradient(const Pipeline& p, std::vector<Vec3>& out) {
+  const fluid::Grid& g = p.solver.grid();
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const auto& gx = p.solver.pressure_gradient(0);
+  const auto& gy = p.solver.pressure_gradient(1);
+  const auto& gz = p.solver.pressure_gradient(2);
+  out.resize(g.cells());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double x_lo = i == 0 ? 0.0 : gx[g.xface(i, j, k)], x_hi = i + 1 == nx ? 0.0 : gx[g.xface(i + 1, j, k)];
+        const double y_lo = j == 0 ? 0.0 : gy[g.yface(i, j, k)], y_hi = j + 1 == ny ? 0.0 : gy[g.yface(i, j + 1, k)];
+        const double z_lo = k == 0 ? inlet_gradient(p, i, j) : gz[g.zface(i, j, k)];
+        out[g.cell(i, j, k)] = {0.5 * (x_lo + x_hi), 0.5 * (y_lo + y_hi), 0.5 * (z_lo + gz[g.zface(i, j, k + 1)])};
+      }
+}
+
+// ------------------------------------------------------------------------------------ deposition
+
+class DepositionStage : public run::CouplingStage {
+ public:
+  explicit DepositionStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  std::string name() const override { return "deposition"; }
+  std::string describe() const override {
+    const auto& cfg = p_->deposition.config();
+    std::string what = "eps";
+    if (p_->closures.has_drag()) what += ", K and S from beta";
+    if (p_->has_lift()) what += ", lift";
+    if (deposit_flux()) what += ", solids flux";
+    std::string scheme = to_string(cfg.scheme);
+    if (cfg.scheme == VoidFractionScheme::satellite) scheme += " (" + std::to_string(cfg.satellites) + " slices)";
+    return "deposition: " + what + " with one set of " + scheme + " weights on " + cells_text(p_->solver.grid()) +
+           " cells, eps clipped at " + g(cfg.eps_min);
+  }
+
+  void initialise(ParticleStore& particles, double) override { deposit(particles); }
+  void step(ParticleStore& particles, double) override { deposit(particles); }
+
+  void declare_series(io::Series& s) const override {
+    s.add_column("clipped_volume", "m^3", 1, "particle volume removed by clipping eps at the minimum, last deposit");
+    s.add_column("min_raw_fluid_fraction", "1", 1, "smallest cell eps before clipping, last deposit");
+  }
+  void sample_series(io::Series& s) const override {
+    s.set("clipped_volume", p_->deposit_stats.clipped_volume);
+    s.set("min_raw_fluid_fraction", p_->deposit_stats.min_raw_fluid_fraction);
+  }
+  void save(h5::Group& g) const override {
+    g.set_attribute("clipped_volume_total", p_->clipped_volume_total);
+    g.set_attribute("deposits", static_cast<std::int64_t>(p_->deposits));
+  }
+  void load(const h5::Group& g) override {
+    p_->clipped_volume_total = g.double_attribute("clipped_volume_total");
+    p_->deposits = g.int_attribute("deposits");
+  }
+  nlohmann::json summary() const override {
+    const double solid = p_->particle_volume * static_cast<double>(p_->particle_count);
+    const double mean_fraction =
+        p_->deposits > 0 && solid > 0.0 ? p_->clipped_volume_total / static_cast<double>(p_->deposits) / solid : 0.0;
+    return {{"clipped_volume_total_m3", p_->clipped_volume_total},
+            {"clipped_volume_mean_fraction", mean_fraction},
+            {"min_raw_fluid_fraction_last", p_->deposit_stats.min_raw_fluid_fraction}};
+  }
+
+ private:
+  bool deposit_flux() const {
+    return p_->fluid_config.eps_time_derivative == fluid::EpsTimeDerivative::solids_continuity;
+  }
+  void deposit(const ParticleStore& s) {
+    Pipeline& p = *p_;
+    const std::size_t n = s.size();
+    // The gas-side half of the drag leak: what the particles were given during the sub-cycle.
+    p.beta_uf_sum = ordered_sum<Vec3>(n, [&](std::size_t i) { return s.drag_beta[i] * s.fluid_velocity[i]; });
+    Deposition::Request request;
+    request.solids_flux = deposit_flux();
+    if (p.has_lift()) {
+      // The lift the particles felt, in the order the DEM left them in.
+      p.lift_for_deposit.resize(n);
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+        p.lift_for_deposit[i] = p.lift_by_rank[p.ranks.rank(s.id[i])];
+      request.lift = p.lift_for_deposit;
+    }
+    p.deposit_stats = p.deposition.deposit(s, p.exchange, request);
+    p.clipped_volume_total += p.deposit_stats.clipped_volume;
+    ++p.deposits;
+    p.solver.set_exchange(p.exchange);
+  }
+  std::shared_ptr<Pipeline> p_;
+};
+
+// ------------------------------------------------------------------------------------ fluid
+
+class FluidStage : public run::CouplingStage {
+ public:
+  explicit FluidStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  std::string name() const override { return "fluid"; }
+  std::string describe() const override {
+    const auto& c = p_->fluid_config;
+    return "fluid: volume-averaged Navier-Stokes (model A) on " + cells_text(p_->solver.grid()) + " cells, dt " +
+           g(p_->cfd_step) + " s, " + fluid::to_string(c.convection) + " convection, " + fluid::to_string(c.walls) +
+           " walls, implicit drag, projection with PCG (tolerance " + g(c.pressure_tolerance) +
+           "), eps time derivative: " + fluid::to_string(c.eps_time_derivative) + "; inlet " +
+           g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + g(c.ramp_time) + " s)";
+  }
+
+  void step(ParticleStore&, double t) override {
+    Pipeline& p = *p_;
+    p.solver.step(p.cfd_step, t - p.cfd_step);
+    const fluid::StepDiagnostics& d = p.solver.diagnostics();
+    ++p.fluid_steps;
+    p.pcg_iterations_sum += d.pcg_iterations;
+    p.pcg_iterations_max = std::max<std::int64_t>(p.pcg_iterations_max, d.pcg_iterations);
+    p.max_abs_mass_balance = std::max(p.max_abs_mass_balance, std::abs(d.mass_balance_error));
+    p.max_cfl = std::max(p.max_cfl, d.max_cfl);
+    p.inlet_pressure = plenum_pressure();
+    if (d.time > 0.5 * p.end_time) {  // DESIGN.md §5: the mean over the last half of the run
+      if (p.pressure_drop_steps == 0) p.pressure_drop_from = d.time;
+      p.pressure_drop_sum += p.inlet_pressure;
+      ++p.pressure_drop_steps;
+      p.pressure_drop_to = d.time;
+    }
+    // Drag leak of the implicit exchange (numerics.md §1.3): the particles saw beta_p u_f(x_p)^n,
+    // the gas K_c u_c^{n+1} with the same weights (the v_p parts cancel exactly).
+    const std::vector<Vec3> u = p.solver.cell_velocity();
+    const double V = p.solver.grid().cell_volume();
+    Vec3 gas;
+    for (std::size_t c = 0; c < u.size(); ++c) gas += (V * p.exchange.K[c]) * u[c];
+    p.gas_drag_sum = gas;
+    p.drag_leak = p.beta_uf_sum - gas;
+  }
+
+  //! Mean p' on the inlet plane z = 0 [Pa]: p'_0 - (dz/2) G_in per column of cells
+  //! (inlet_gradient). A linear extrapolation of the bottom two rows misses the difference of the
+  //! bottom row (the floor packs looser) and under-reads the bed weight by a few percent.
+  double inlet_plane_pressure() const {
+    const Pipeline& p = *p_;
+    const fluid::Grid& g = p.solver.grid();
+    double sum = 0.0;
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) sum += p.solver.pressure()[g.cell(i, j, 0)] - 0.5 * g.dz() * inlet_gradient(p, i, j);
+    return sum / (static_cast<double>(g.nx()) * g.ny());
+  }
+  //! Mean p' in the plenum below the inlet [Pa], where the gas moves at the superficial velocity
+  //! U as it does at the outlet, so that the drop to the outlet compares with M g / A: the inlet
+  //! injects the gas at w_in = U / eps_0 into the bottom cells, and the momentum it gains there,
+  //! rho U (w_in - U) per area (1-D momentum balance of the acceleration, no drag), is paid by the
+  //! pressure below the plane: p_plenum = p_in + rho U (w_in - U). The outlet gives it back as the
+  //! gas slows to U above the bed. Without it the drop reads low by rho U (U/eps_0 - U), 9 Pa
+  //! (2.4 % of the weight) in a bed at 3 m/s with eps_0 = 0.57.
+  double plenum_pressure() const {
+    const Pipeline& p = *p_;
+    const fluid::Grid& g = p.solver.grid();
+    const double U = p.solver.diagnostics().inlet_velocity, rho = p.fluid_config.density;
+    double sum = 0.0;
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) sum += rho * U * (p.solver.w()[g.zface(i, j, 0)] - U);
+    return inlet_plane_pressure() + sum / (static_cast<double>(g.nx()) * g.ny());
+  }
+
+  void declare_series(io::Series& s) const override {
+    s.add_column("pressure_drop", "Pa", 1,
+                 "mean p' in the plenum below the inlet (gas at the superficial velocity) minus p' at the outlet (0)");
+    s.add_column("pressure_drop_inlet_plane", "Pa", 1,
+                 "mean p' on the inlet plane (momentum balance of the bottom half cells) minus p' at the outlet");
+    s.add_column("pressure_drop_extrapolated", "Pa", 1, "mean p' of the bottom two cell rows extrapolated linearly to z = 0");
+    s.add_column("pressure_drop_bottom_row", "Pa", 1, "mean p' of the bottom cell row minus p' at the outlet");
+    s.add_column("inlet_velocity", "m/s", 1, "superficial");
+    s.add_column("pcg_iterations", "1", 1, "pressure PCG iterations of the last fluid step");
+    s.add_column("max_cfl", "1", 1, "of the last fluid step");
+    s.add_column("mass_balance_error", "m^3/s", 1, "inflow - outflow - d/dt of the gas volume, last fluid step");
+    s.add_column("max_continuity_residual", "1/s", 1, "max over cells, last fluid step");
+    s.add_column("gas_exchange_force", "N", 3, "force of the particles on the gas over the momentum control volumes");
+    s.add_column("drag_leak", "N", 3,
+                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag (numerics.md 1.3)");
+    s.add_column("drag_leak_lag", "N", 3, "part of drag_leak from the one-step-old gas velocity: sum beta_p (u_f^n - u_f^{n+1})(x_p)");
+    s.add_column("drag_leak_transfer", "N", 3,
+                 "part of drag_leak from interpolation vs deposition: sum beta_p u_f^{n+1}(x_p) - sum_c V K_c u_c^{n+1}");
+  }
+  void sample_series(io::Series& s) const override {
+    const fluid::StepDiagnostics& d = p_->solver.diagnostics();
+    s.set("pressure_drop", p_->inlet_pressure);
+    s.set("pressure_drop_inlet_plane", inlet_plane_pressure());
+    s.set("pressure_drop_extrapolated", d.inlet_pressure);
+    s.set("pressure_drop_bottom_row", d.pressure_drop);
+    s.set("inlet_velocity", d.inlet_velocity);
+    s.set("pcg_iterations", static_cast<double>(d.pcg_iterations));
+    s.set("max_cfl", d.max_cfl);
+    s.set("mass_balance_error", d.mass_balance_error);
+    s.set("max_continuity_residual", d.max_continuity_residual);
+    s.set("gas_exchange_force", d.exchange_force);
+    s.set("drag_leak", p_->drag_leak);
+    s.set("drag_leak_lag", p_->drag_leak_lag);
+    s.set("drag_leak_transfer", p_->drag_leak_transfer);
+  }
+
+  std::optional<io::FluidGrid> fluid_grid() const override {
+    const fluid::Grid& grid = p_->solver.grid();
+    return io::FluidGrid{grid.counts(), {0.0, 0.0, 0.0}, {grid.dx(), grid.dy(), grid.dz()}};
+  }
+  io::FluidSnapshot fluid_snapshot() const override {
+    io::FluidSnapshot f;
+    f.grid = *fluid_grid();
+    f.fluid_fraction = p_->solver.fluid_fraction();
+    f.pressure = p_->solver.pressure();
+    f.velocity = p_->solver.cell_velocity();
+    return f;
+  }
+
+  void save(h5::Group& g) const override {
+    const fluid::FluidState state = p_->solver.export_state();
+    g.set_attribute("cells", std::vector<std::int64_t>(state.cells.begin(), state.cells.end()));
+    h5::Group arrays = g.create_group("state");
+    std::vector<std::string> names;
+    for (const auto& [name, values] : state.arrays) {
+      arrays.write_dataset<double>(name, {values.size()}, values, "");
+      names.push_back(name);
+    }
+    const Pipeline& p = *p_;
+    g.set_attribute("fluid_steps", static_cast<std::int64_t>(p.fluid_steps));
+    g.set_attribute("pcg_iterations_sum", p.pcg_iterations_sum);
+    g.set_attribute("pcg_iterations_max", static_cast<std::int64_t>(p.pcg_iterations_max));
+    g.set_attribute("max_abs_mass_balance", p.max_abs_mass_balance);
+    g.set_attribute("max_cfl", p.max_cfl);
+    g.set_attribute("inlet_pressure", p.inlet_pressure);
+    g.set_attribute("pressure_drop_sum", p.pressure_drop_sum);
+    g.set_attribute("pressure_drop_steps", static_cast<std::int64_t>(p.pressure_drop_steps));
+    g.set_attribute("pressure_drop_from", p.pressure_drop_from);
+    g.set_attribute("pressure_drop_to", p.pressure_drop_to);
+    g.set_attribute("drag_leak", std::vector<double>{p.drag_leak.x, p.drag_leak.y, p.drag_leak.z, p.drag_leak_lag.x,
+                                                     p.drag_leak_lag.y, p.drag_leak_lag.z, p.drag_leak_transfer.x,
+                                                     p.drag_leak_transfer.y, p.drag_leak_transfer.z});
+  }
+  void load(const h5::Group& g) override {
+    fluid::FluidState state;
+    const auto cells = g.ints_attribute("cells");
+    if (cells.size() != 3) throw InputError("checkpoint: /stages/fluid: attribute cells must have 3 values");
+    for (int a = 0; a < 3; ++a) state.cells[a] = static_cast<int>(cells[a]);
+    const h5::Group arrays = g.open_group("state");
+    for (const auto& name : arrays.children()) state.arrays.emplace_back(name, arrays.read_dataset<double>(name));
+    Pipeline& p = *p_;
+    p.solver.import_state(state);
+    p.fluid_steps = g.int_attribute("fluid_steps");
+    p.pcg_iterations_sum = g.double_attribute("pcg_iterations_sum");
+    p.pcg_iterations_max = g.int_attribute("pcg_iterations_max");
+    p.max_abs_mass_balance = g.double_attribute("max_abs_mass_balance");
+    p.max_cfl = g.double_attribute("max_cfl");
+    p.inlet_pressure = g.double_attribute("inlet_pressure");
+    p.pressure_drop_sum = g.double_attribute("pressure_drop_sum");
+    p.pressure_drop_steps = g.int_attribute("pressure_drop_steps");
+    p.pressure_drop_from = g.double_attribute("pressure_drop_from");
+    p.pressure_drop_to = g.double_attribute("pressure_drop_to");
+    const auto leak = g.doubles_attribute("drag_leak");
+    // 3 values: a checkpoint written before the leak was split (its parts restart at 0).
+    if (leak.size() != 3 && leak.size() != 9)
+      throw InputError("checkpoint: /stages/fluid: attribute drag_leak must have 3 or 9 values");
+    p.drag_leak = {leak[0], leak[1], leak[2]};
+    if (leak.size() == 9) {
+      p.drag_leak_lag = {leak[3], leak[4], leak[5]};
+      p.drag_leak_transfer = {leak[6], leak[7], leak[8]};
+    }
+  }
+
+  nlohmann::json summary() const override {
+    const Pipeline& p = *p_;
+    nlohmann::json s;
+    const double weight = p.bed_weight_pressure();
+    if (p.pressure_drop_steps > 0) {
+      const double mean = p.pressure_drop_sum / static_cast<double>(p.pressure_drop_steps);
+      s["mean_pressure_drop_pa"] = mean;
+      s["pressure_drop_over_bed_weight"] = weight > 0.0 ? nlohmann::json(mean / weight) : nlohmann::json(nullptr);
+    } else {
+      s["mean_pressure_drop_pa"] = nullptr;  // the run has not reached its second half
+      s["pressure_drop_over_bed_weight"] = nullptr;
+    }
+    s["pressure_drop_averaging"] = {{"from_s", p.pressure_drop_from},
+                                    {"to_s", p.pressure_drop_to},
+                                    {"fluid_steps", p.pressure_drop_steps},
+                                    {"quantity",
+                                     "mean p' in the plenum below the inlet (gas at the superficial velocity) minus p' at "
+                                     "the outlet, every fluid step (docs/coupling.md)"}};
+    s["bed_weight_pressure_pa"] = weight;
+    s["fluid_steps"] = p.fluid_steps;
+    s["pcg_iterations_mean"] = p.fluid_steps > 0 ? p.pcg_iterations_sum / static_cast<double>(p.fluid_steps) : 0.0;
+    s["pcg_iterations_max"] = p.pcg_iterations_max;
+    s["max_abs_mass_balance_error_m3_s"] = p.max_abs_mass_balance;
+    s["max_cfl"] = p.max_cfl;
+    s["inlet_superficial_velocity_m_s"] = p.fluid_config.inlet_superficial_velocity();
+    s["drag_leak_n"] = vec_json(p.drag_leak);
+    s["drag_leak_lag_n"] = vec_json(p.drag_leak_lag);
+    s["drag_leak_transfer_n"] = vec_json(p.drag_leak_transfer);
+    return s;
+  }
+
+ private:
+  std::shared_ptr<Pipeline> p_;
+};
+
+// ------------------------------------------------------------------------------------ interpolation
+
+class InterpolationStage : public run::CouplingStage {
+ public:
+  explicit InterpolationStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  std::string name() const override { return "interpolation"; }
+  std::string describe() const override {
+    std::string what = "u_f";
+    if (p_->closures.needs_fluid_fraction()) what += ", eps";
+    std::string text = "interpolation: " + what + " trilinear from the MAC lattices to the particle centres";
+    if (p_->pressure_force) text += "; G p' cell-centred, gathered with the deposition weights";
+    return text;
+  }
+  void initialise(ParticleStore& particles, double) override { interpolate(particles); }
+  void step(ParticleStore& particles, double) override {
+    interpolate(particles);
+    // Split of the drag leak (pipeline.hpp): beta is still the one of the sub-cycle just done and
+    // the particles have not moved since the deposition.
+    Pipeline& p = *p_;
+    const ParticleStore& s = particles;
+    const Vec3 now = ordered_sum<Vec3>(s.size(), [&](std::size_t i) { return s.drag_beta[i] * s.fluid_velocity[i]; });
+    p.drag_leak_lag = p.beta_uf_sum - now;
+    p.drag_leak_transfer = now - p.gas_drag_sum;
+  }
+
+ private:
+  void interpolate(ParticleStore& s) {
+    Pipeline& p = *p_;
+    p.interpolation.update(p.solver);
+    const std::size_t n = s.size();
+    std::span<double> eps;
+    if (p.closures.needs_fluid_fraction()) {
+      p.fluid_fraction.resize(n);
+      eps = p.fluid_fraction;
+    }
+    p.interpolation.interpolate(s, s.fluid_velocity, eps, {});
+    if (p.pressure_force) {
+      // The transpose of the deposition, not trilinear: the pressure force of model A is the
+      // particles' share (1 - eps) of the pressure drop, and only the deposition's own weights
+      // hand it over exactly (cell_pressure_gradient); CFDEM's gradPForce takes the cell value.
+      cell_pressure_gradient(p, p.cell_gradient);
+      p.pressure_gradient.resize(n);
+      p.deposition.gather(s, p.cell_gradient, p.pressure_gradient);
+    }
+  }
+  std::shared_ptr<Pipeline> p_;
+};
+
+// ------------------------------------------------------------------------------------ closures
+
+struct Totals {
+  Vec3 drag, lift, pressure, torque;
+  Totals& operator+=(const Totals& o) {
+    drag += o.drag;
+    lift += o.lift;
+    pressure += o.pressure;
+    torque += o.torque;
+    return *this;
+  }
+};
+
+class ClosureStage : public run::CouplingStage {
+ public:
+  explicit ClosureStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  std::string name() const override { return "closures"; }
+  std::string describe() const override {
+    std::string text = "closures: " + p_->closures.describe();
+    text += p_->pressure_force ? "; pressure force -V_p G p' + buoyancy" : "; no pressure force";
+    if (!p_->closures.has_torque()) text += "; no torque";
+    return text;
+  }
+  void initialise(ParticleStore& particles, double) override { evaluate(particles); }
+  void step(ParticleStore& particles, double) override { evaluate(particles); }
+
+  void declare_series(io::Series& s) const override {
+    const Pipeline& p = *p_;
+    s.add_column("drag_force", "N", 3, p.closures.has_drag() ? "sum of beta (u_f - v) over the particles" : "no drag model");
+    s.add_column("lift_force", "N", 3, p.closures.has_lift() ? "" : "no lift model in this case");
+    s.add_column("pressure_force", "N", 3,
+                 p.pressure_force ? "sum of -V_p G p' + buoyancy over the particles" : "/hydrodynamics/pressure_force is false");
+    s.add_column("hydro_torque", "N m", 3, p.closures.has_torque() ? "" : "no torque model in this case");
+  }
+  void sample_series(io::Series& s) const override {
+    s.set("drag_force", p_->drag_total);
+    s.set("lift_force", p_->lift_total);
+    s.set("pressure_force", p_->pressure_force_total);
+    s.set("hydro_torque", p_->torque_total);
+  }
+
+  void save(h5::Group& g) const override {
+    const Pipeline& p = *p_;
+    if (p.has_lift()) g.write_dataset<double>("lift_by_rank", {p.lift_by_rank.size(), 3}, h5::as_doubles(p.lift_by_rank), "N");
+    std::vector<std::int64_t> counts;
+    const auto now = p.closures.counts();
+    for (std::size_t m = 0; m < now.size(); ++m) {
+      counts.push_back(static_cast<std::int64_t>(p.counts_before[2 * m] + now[m].evaluated));
+      counts.push_back(static_cast<std::int64_t>(p.counts_before[2 * m + 1] + now[m].outside_validity));
+    }
+    g.set_attribute("model_counts", counts);
+    g.set_attribute("totals", std::vector<double>{p.drag_total.x, p.drag_total.y, p.drag_total.z, p.lift_total.x,
+                                                  p.lift_total.y, p.lift_total.z, p.pressure_force_total.x,
+                                                  p.pressure_force_total.y, p.pressure_force_total.z, p.torque_total.x,
+                                                  p.torque_total.y, p.torque_total.z});
+  }
+  void load(const h5::Group& g) override {
+    Pipeline& p = *p_;
+    if (p.has_lift()) {
+      p.lift_by_rank = h5::to_vec3(g.read_dataset<double>("lift_by_rank"), "checkpoint: /stages/closures/lift_by_rank");
+      if (p.lift_by_rank.size() != p.ranks.size())
+        throw InputError("checkpoint: /stages/closures/lift_by_rank: " + std::to_string(p.lift_by_rank.size()) +
+                         " particles, the run has " + std::to_string(p.ranks.size()));
+    }
+    const auto counts = g.ints_attribute("model_counts");
+    if (counts.size() != p.counts_before.size())
+      throw InputError("checkpoint: /stages/closures: the models differ from the run's (" + std::to_string(counts.size() / 2) +
+                       " counted, " + std::to_string(p.counts_before.size() / 2) + " in the case)");
+    for (std::size_t k = 0; k < counts.size(); ++k) p.counts_before[k] = static_cast<std::uint64_t>(counts[k]);
+    const auto t = g.doubles_attribute("totals");
+    if (t.size() == 12) {
+      p.drag_total = {t[0], t[1], t[2]};
+      p.lift_total = {t[3], t[4], t[5]};
+      p.pressure_force_total = {t[6], t[7], t[8]};
+      p.torque_total = {t[9], t[10], t[11]};
+    }
+  }
+
+  nlohmann::json summary() const override {
+    const Pipeline& p = *p_;
+    nlohmann::json models = nlohmann::json::object();
+    const auto now = p.closures.counts();
+    for (std::size_t m = 0; m < now.size(); ++m) {
+      const std::uint64_t evaluated = p.counts_before[2 * m] + now[m].evaluated;
+      const std::uint64_t outside = p.counts_before[2 * m + 1] + now[m].outside_validity;
+      models[now[m].family] = {{"model", now[m].name},
+                               {"evaluated", evaluated},
+                               {"outside_validity", outside},
+                               {"outside_fraction", evaluated > 0 ? static_cast<double>(outside) / static_cast<double>(evaluated) : 0.0}};
+    }
+    return {{"closure_validity", models},
+            {"hydrodynamic_totals_n",
+             {{"drag", vec_json(p.drag_total)},
+              {"lift", vec_json(p.lift_total)},
+              {"pressure", vec_json(p.pressure_force_total)},
+              {"torque_n_m", vec_json(p.torque_total)}}}};
+  }
+
+ private:
+  void evaluate(ParticleStore& s) {
+    Pipeline& p = *p_;
+    const std::size_t n = s.size();
+    if (p.has_lift()) p.lift_new.resize(n);
+    p.closures.evaluate(s, s.fluid_velocity, p.fluid_fraction, s.drag_beta, p.lift_new, s.hydro_torque);
+    // Frozen explicit force for the next sub-cycle: lift + pressure gradient + buoyancy (model A).
+    const bool lift = p.has_lift(), pressure = p.pressure_force;
+    const double Vp = p.particle_volume;
+    const Vec3 buoyancy = (-p.fluid_config.density * Vp) * p.gravity;
+    const Totals t = ordered_sum<Totals>(n, [&](std::size_t i) {
+      Totals local;
+      Vec3 f;
+      if (lift) {
+        f = p.lift_new[i];
+        p.lift_by_rank[p.ranks.rank(s.id[i])] = f;
+        local.lift = f;
+      }
+      if (pressure) {
+        const Vec3 fp = buoyancy - Vp * p.pressure_gradient[i];
+        f += fp;
+        local.pressure = fp;
+      }
+      s.hydro_force[i] = f;
+      local.drag = s.drag_beta[i] * (s.fluid_velocity[i] - s.velocity[i]);
+      local.torque = s.hydro_torque[i];
+      return local;
+    });
+    p.drag_total = t.drag;
+    p.lift_total = t.lift;
+    p.pressure_force_total = t.pressure;
+    p.torque_total = t.torque;
+  }
+  std::shared_ptr<Pipeline> p_;
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------ shared state
+
+IdRanks::IdRanks(const std::vector<std::int64_t>& ids) : count_(ids.size()) {
+  if (ids.empty()) return;
+  const auto [lo, hi] = std::minmax_element(ids.begin(), ids.end());
+  min_ = *lo;
+  const std::uint64_t span = static_cast<std::uint64_t>(*hi) - static_cast<std::uint64_t>(*lo) + 1;
+  if (span <= 4 * static_cast<std::uint64_t>(ids.size()) + 64) {
+    // Dense table: rank = position of the id in ascending order.
+    std::vector<std::uint8_t> present(span, 0);
+    for (auto id : ids) present[static_cast<std::size_t>(id - min_)] = 1;
+    table_.assign(span, 0);
+    std::uint32_t r = 0;
+    for (std::size_t k = 0; k < span; ++k)
+      if (present[k]) table_[k] = r++;
+  } else {
+    sorted_ = ids;
+    std::sort(sorted_.begin(), sorted_.end());
+  }
+}
+
+std::size_t IdRanks::rank(std::int64_t id) const {
+  if (!table_.empty()) return table_[static_cast<std::size_t>(id - min_)];
+  return static_cast<std::size_t>(std::lower_bound(sorted_.begin(), sorted_.end(), id) - sorted_.begin());
+}
+
+Pipeline::Pipeline(const Case& c, ParticleStore& particles, Hydrodynamics models)
+    : fluid_config(fluid::FluidConfig::from_case(c.json(), c.file().string())),
+      cfd_step(c.number("/time/cfd_step")),
+      end_time(c.number("/time/end")),
+      pressure_force(c.flag("/hydrodynamics/pressure_force")),
+      gravity(c.vec3("/gravity")),
+      shape(particles.shape),
+      particle_volume(particles.volume),
+      total_mass(particles.mass * static_cast<double>(particles.size())),
+      particle_count(particles.size()),
+      solver(fluid_config),
+      deposition(solver.grid(), particles.shape,
+                 DepositionConfig::from_case(c.json(), particles.shape, c.file().string())),
+      interpolation(solver.grid(), fluid_config.walls, fluid_config.eps_min),
+      closures(std::move(models), particles.shape, fluid_config.density, fluid_config.viscosity),
+      ranks(particles.id) {
+  if (closures.has_lift()) lift_by_rank.assign(particles.size(), Vec3{});
+  counts_before.assign(2 * closures.counts().size(), 0);
+}
+
+double Pipeline::bed_weight_pressure() const {
+  const double area = solver.grid().inlet_area();
+  return area > 0.0 ? total_mass * norm(gravity) / area : 0.0;
+}
+
+std::vector<std::unique_ptr<run::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
+                                                             const ModelRegistry& registry) {
+  std::vector<std::unique_ptr<run::CouplingStage>> stages;
+  if (!c.has("/fluid")) return stages;
+  Hydrodynamics models = Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(particles.shape),
+                                                  c.where("/hydrodynamics"));
+  enable_hydrodynamics(particles);
+  auto pipeline = std::make_shared<Pipeline>(c, particles, std::move(models));
+  stages.push_back(std::make_unique<DepositionStage>(pipeline));
+  stages.push_back(std::make_unique<FluidStage>(pipeline));
+  stages.push_back(std::make_unique<InterpolationStage>(pipeline));
+  stages.push_back(std::make_unique<ClosureStage>(pipeline));
+  if (c.has("/verification/measure")) stages.push_back(make_verification_stage(c, pipeline, registry));
+  return stages;
+}
+
+run::StageFactory stage_factory() {
+  return [](const Case& c, ParticleStore& particles) { return make_stages(c, particles, plugin_registry()); };
+}
+
+}  // namespace fluidbed::coupling
