@@ -330,7 +330,7 @@ TEST_CASE("run: bad input fails with exit 2 and a one-line message, before any w
       {{"--set", "/time/endd=1"}, "/time/endd"},
       {{"--set", "/particles/count=100"}, "holds 320 particles, /particles/count is 100"},
       {{"--set", "/output/series_interval=0.0000123"}, "/output/series_interval: 1.23e-05 s is not a positive whole multiple"},
-      {{"--set", R"(/fluid={"inlet": {"u_mf": 1.58, "u_over_umf": 2}})"}, "coupled CFD-DEM runs are not available"},
+      {{"--set", R"(/fluid={"inlet": {"u_over_umf": 2}})"}, "/fluid/inlet: missing required key 'u_mf'"},
       {{"--set", "/particles/initial/file=missing.h5"}, "missing.h5"},
       {{"--threads", "0"}, "--threads: expected 1 to 4096"},
       {{"--bogus", "1"}, "unknown option '--bogus'"},
