@@ -118,11 +118,7 @@ std::vector<std::pair<Vec3, double>> satellite_points(const Shape& shape, int n)
 // fast and the per-point paths agree exactly). Cells are folded into the domain when the block is
 // scattered; span[a] = 1 when no weight lies on the upper side of axis a.
 
-struct Block {
-  int f[3];
-  int span[3];
-  double w[8];  // bin = bx + 2 by + 4 bz
-};
+using Block = Deposition::StencilBlock;  // bin = bx + 2 by + 4 bz
 
 // 4-wide double vectors (GCC/Clang vector extensions: AVX2 where the target has it, SSE2 pairs
 // otherwise). Comparisons give 0 / -1 per lane.
@@ -375,6 +371,7 @@ void Deposition::scatter(const ParticleStore& store, std::span<const Vec3> lift)
 
   constexpr int R = record_length(Flux, Lift), LF = lift_offset(Flux);
   std::fill(sums_.begin(), sums_.begin() + std::ptrdiff_t(R * g.cells()), 0.0);
+  blocks_.resize(n);  // kept for gather_deposited
   double* sums = sums_.data();
   // A bucket writes cell layers k and k+1 only: even buckets never touch each other's cells,
   // nor do odd ones. Each cell therefore adds its contributions in a fixed order.
@@ -383,7 +380,7 @@ void Deposition::scatter(const ParticleStore& store, std::span<const Vec3> lift)
     for (int k = parity; k < nz; k += 2) {
       for (std::uint32_t item = bucket_start_[k]; item < bucket_start_[k + 1]; ++item) {
         const std::size_t p = bucket_items_[item];
-        Block b;
+        Block& b = blocks_[p];
         kernel.block(store, p, b);
         const double beta = drag ? store.drag_beta[p] : 0.0;
         const Vec3 v = store.velocity[p];
@@ -424,10 +421,8 @@ void Deposition::scatter(const ParticleStore& store, std::span<const Vec3> lift)
 
 template <class Kernel>
 void Deposition::gather_fast(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const {
-  const fluid::Grid& g = grid_;
-  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   Kernel kernel{};
-  kernel.g = &g;
+  kernel.g = &grid_;
   if constexpr (std::is_same_v<Kernel, DividedKernel>)
     kernel.setup(divided_radii(shape_.radius()));
   else if constexpr (std::is_same_v<Kernel, SatelliteKernel>)
@@ -436,6 +431,16 @@ void Deposition::gather_fast(const ParticleStore& store, std::span<const Vec3> v
   for (std::size_t p = 0; p < store.size(); ++p) {
     Block b;
     kernel.block(store, p, b);
+    gather_blocks({&b, 1}, values, {&out[p], 1});
+  }
+}
+
+void Deposition::gather_blocks(std::span<const StencilBlock> blocks, std::span<const Vec3> values,
+                               std::span<Vec3> out) const {
+  const fluid::Grid& g = grid_;
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  for (std::size_t p = 0; p < blocks.size(); ++p) {
+    const Block& b = blocks[p];
     const int ix = clamp_index(b.f[0], nx), iy = clamp_index(b.f[1], ny), iz = clamp_index(b.f[2], nz);
     const std::size_t c0 = g.cell(ix, iy, iz);
     const std::size_t step[3] = {std::size_t(clamp_index(b.f[0] + 1, nx) - ix),
@@ -447,6 +452,18 @@ void Deposition::gather_fast(const ParticleStore& store, std::span<const Vec3> v
         for (int bx = 0; bx < b.span[0]; ++bx)
           sum += b.w[bx + 2 * by + 4 * bz] * values[c0 + bx * step[0] + by * step[1] + bz * step[2]];
     out[p] = sum;
+  }
+}
+
+void Deposition::gather_deposited(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const {
+  if (!blocks_valid_ || blocks_.size() != store.size()) return gather(store, values, out);  // general path
+  if (values.size() != grid_.cells() || out.size() != store.size())
+    throw std::invalid_argument("coupling::Deposition::gather_deposited: array sizes do not match");
+  const std::size_t n = store.size(), chunk = 1024;
+#pragma omp parallel for schedule(static)
+  for (std::size_t begin = 0; begin < n; begin += chunk) {
+    const std::size_t count = std::min(chunk, n - begin);
+    gather_blocks(std::span<const StencilBlock>(blocks_).subspan(begin, count), values, out.subspan(begin, count));
   }
 }
 
@@ -539,6 +556,7 @@ DepositionStats Deposition::deposit(const ParticleStore& store, fluid::Exchange&
     stats.centres_outside = outside;
   }
 
+  blocks_valid_ = fast_;
   if (!fast_)
     scatter_general(store, request.lift);
   else if (config_.scheme == VoidFractionScheme::divided)

@@ -85,6 +85,18 @@ class Deposition {
   //! exactly the discrete (1 - eps) G p' the gas momentum leaves them (stages.cpp). Each output
   //! depends only on its particle: the same bits for any thread count.
   void gather(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const;
+  //! gather() with the weights of the last deposit(), kept from it (no stencil work): the caller
+  //! guarantees that the particles have neither moved nor been reordered since (the coupling
+  //! step: deposition -> fluid -> interpolation). Same result as gather(), bit for bit.
+  void gather_deposited(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const;
+
+  //! A particle's weights in the fast path: the 2 x 2 x 2 block of cells from the lower corner f
+  //! (per axis, before folding), span 1 or 2 per axis, weights by bin bx + 2 by + 4 bz.
+  struct StencilBlock {
+    int f[3];
+    int span[3];
+    double w[8];
+  };
 
   //! The stencil of particle p, by the general per-point algorithm (tests, diagnostics).
   ParticleStencil stencil(const ParticleStore& store, std::size_t p) const;
@@ -101,6 +113,7 @@ class Deposition {
   void dispatch(const ParticleStore& store, const Request& request);
   template <class Kernel>
   void gather_fast(const ParticleStore& store, std::span<const Vec3> values, std::span<Vec3> out) const;
+  void gather_blocks(std::span<const StencilBlock> blocks, std::span<const Vec3> values, std::span<Vec3> out) const;
   template <class Kernel, bool Lift, bool Flux>
   void scatter(const ParticleStore& store, std::span<const Vec3> lift);
   void scatter_general(const ParticleStore& store, std::span<const Vec3> lift);
@@ -115,6 +128,8 @@ class Deposition {
   std::vector<double> sums_;
   std::vector<int> bucket_of_;
   std::vector<std::uint32_t> bucket_start_, bucket_items_;
+  std::vector<StencilBlock> blocks_;  // per particle, of the last fast deposit (gather_deposited)
+  bool blocks_valid_ = false;
 };
 
 }  // namespace fluidbed::coupling

@@ -386,7 +386,7 @@ class InterpolationStage : public run::CouplingStage {
       // hand it over exactly (cell_pressure_gradient); CFDEM's gradPForce takes the cell value.
       cell_pressure_gradient(p, p.cell_gradient);
       p.pressure_gradient.resize(n);
-      p.deposition.gather(s, p.cell_gradient, p.pressure_gradient);
+      p.deposition.gather_deposited(s, p.cell_gradient, p.pressure_gradient);  // unmoved since the deposition
     }
   }
   std::shared_ptr<Pipeline> p_;

@@ -131,6 +131,9 @@ TEST_CASE("pipeline: the pressure-force gather is the transpose of the void-frac
     for (auto& g : field) g = {u(rng) - 0.5, u(rng) - 0.5, 1000.0 * u(rng)};
     std::vector<Vec3> at(p.size());
     d.gather(p, field, at);
+    std::vector<Vec3> kept(p.size());
+    d.gather_deposited(p, field, kept);  // the weights kept from the deposit: the same bits
+    CHECK(kept == at);
     Vec3 particles, cells;
     for (std::size_t i = 0; i < p.size(); ++i) particles += p.volume * at[i];
     for (std::size_t c = 0; c < grid.cells(); ++c) cells += (grid.cell_volume() * (1.0 - ex.eps[c])) * field[c];
