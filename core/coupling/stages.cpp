@@ -24,11 +24,11 @@ std::string cells_text(const fluid::Grid& grid) {
 
 nlohmann::json vec_json(const Vec3& v) { return {v.x, v.y, v.z}; }
 
-//! G_z p' on the inlet face of bottom cell c [Pa/m]. The inlet faces carry a prescribed flux and
+//! G_z p' on the inlet face of the bottom cell (i, j, 0) [Pa/m]. The inlet faces carry a prescribed flux and
 //! no momentum equation, so the bottom half of each bottom cell, [0, dz/2], belongs to no momentum
 //! control volume of the gas: the drag of the particles there is balanced by the pressure on the
 //! inlet plane. The steady momentum balance of that half cell, Eq. 7 without the gas inertia and
-//! the viscous stress (below 0.1 Pa over the half cell at the study's rates),
+//! the viscous stress (below 0.1 Pa over the half cell after the ramp at the study's rates),
 //!   -eps_0 G_in = K_0 w_in - S_0,z - f_0,z,
 //! gives the gradient there.
 double inlet_gradient(const Pipeline& p, int i, int j) {
