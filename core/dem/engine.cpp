@@ -143,7 +143,8 @@ struct Engine::Impl {
   std::vector<ContactTime> times;
   bool rod = false;
   bool hydro = false;
-  int threads = 1;
+  int threads = 1;            //!< used
+  int threads_requested = 1;  //!< asked for (Parameters::threads, 0 resolved)
   double radius = 0, half_segment = 0;
   double pair_cutoff = 0;   //!< axis distance below which a pair enters the list, 2R + skin [m]
   double centre_cutoff = 0; //!< centre distance bound of listed pairs, 2R + 2a + skin [m]
@@ -904,7 +905,11 @@ Engine::Engine(const Parameters& params, ParticleStore& store) : impl_(std::make
   e.half_segment = store.shape.half_segment();
   e.laws = make_contact_laws(params.contact, store);
   e.times = params.frozen ? dem::contact_times(params, store) : check_time_step(params, store);
-  e.threads = params.threads > 0 ? params.threads : std::max(1, omp_get_max_threads());
+  e.threads_requested = params.threads > 0 ? params.threads : std::max(1, omp_get_max_threads());
+  e.threads = e.threads_requested;
+  if (params.min_particles_per_thread > 0)  // small cases run on fewer threads (see Parameters)
+    e.threads = static_cast<int>(std::clamp<std::size_t>(N / static_cast<std::size_t>(params.min_particles_per_thread), 1,
+                                                         static_cast<std::size_t>(e.threads)));
   if (params.frozen) return;
 
   const Vec3 L = params.domain;
@@ -1005,6 +1010,10 @@ std::string Engine::describe() const {
                   e.store.shape.describe().c_str());
     return text;
   }
+  std::string threads = std::to_string(e.threads);
+  if (e.threads < e.threads_requested)
+    threads += " (of " + std::to_string(e.threads_requested) + " asked: fewer than " +
+               std::to_string(e.params.min_particles_per_thread) + " particles per thread)";
   const ContactTime* shortest = &e.times.front();
   for (const auto& t : e.times)
     if (t.steps < shortest->steps) shortest = &t;
@@ -1013,7 +1022,7 @@ std::string Engine::describe() const {
       "dem: %zu x %s; dt %g s (shortest contact %s: %.1f steps); integration: velocity Verlet, %s; neighbours: "
       "linked cells %dx%dx%d of %.3g mm, skin %g mm, half list, cell sort at rebuild; contacts: %s + 5 walls, "
       "k_n %g N/m, k_t/k_n %.4g, e %g (wall %g), gamma_t/gamma_n %g, mu %g (wall %g)%s; rolling: %s; "
-      "hydrodynamics: %s; threads %d",
+      "hydrodynamics: %s; threads %s",
       e.size(), e.store.shape.describe().c_str(), e.params.dt, shortest->kind.c_str(), shortest->steps,
       e.rod ? "rods as axisymmetric tops (angular momentum + axis)" : "scalar rotation", e.grid.n[0], e.grid.n[1],
       e.grid.n[2], e.grid.width[0] * 1e3, c.skin * 1e3, e.rod ? "rod-rod (segment closest points), caps on walls" : "sphere-sphere",
@@ -1024,7 +1033,7 @@ std::string Engine::describe() const {
           : (to_string(c.rolling_model) + " mu_r " + format_g(c.rolling_friction) + " (wall " +
              format_g(c.wall_rolling_friction) + ")")
                 .c_str(),
-      e.hydro ? "drag (Crank-Nicolson) + frozen force and torque" : "none", e.threads);
+      e.hydro ? "drag (Crank-Nicolson) + frozen force and torque" : "none", threads.c_str());
   return text;
 }
 

@@ -40,6 +40,11 @@ struct Parameters {
   ContactParameters contact;
   bool frozen = false;                 //!< particles do not move (fixed bed): the engine does nothing
   int threads = 0;                     //!< OpenMP threads; 0: omp_get_max_threads()
+  //! Fewer threads are used when each would get fewer particles than this (at least one thread):
+  //! a step of a small case is a few microseconds of work per parallel region, and on a shared,
+  //! oversubscribed machine each region's barrier can cost a scheduler time slice (docs/dem.md).
+  //! The count used depends only on this, `threads` and the particle count (deterministic).
+  int min_particles_per_thread = 1000;
 
   //! Reads the keys of docs/case-layout.md from a case (absent keys take their documented
   //! defaults; wall overrides default to the particle values). Throws InputError listing every

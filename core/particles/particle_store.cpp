@@ -94,8 +94,9 @@ void gather(std::vector<T>& field, std::span<const std::uint32_t> order, std::ve
 }  // namespace
 
 void permute(ParticleStore& store, std::span<const std::uint32_t> order, PermuteScratch& t) {
-  // Independent fields: gathered in parallel (deterministic, each field is one task).
-#pragma omp parallel sections
+  // Independent fields: gathered in parallel (deterministic, each field is one task); a small
+  // store is copied serially (a parallel region would cost more than the copies).
+#pragma omp parallel sections if (order.size() >= 20000)
   {
 #pragma omp section
     { gather(store.id, order, t.id); gather(store.colour, order, t.colour); }

@@ -172,6 +172,7 @@ TEST_CASE("two runs on 2 threads give bit-identical particle data", "[dem][threa
     ParticleStore a = agitated_cloud(shape, shape.is_rod() ? 600 : 1500, p, 11);
     ParticleStore b = a;
     p.threads = 2;
+    p.min_particles_per_thread = 100;  // a small case, but really on 2 threads
     Engine ea(p, a), eb(p, b);
     ea.step(1500);
     eb.step(1500);
@@ -183,12 +184,34 @@ TEST_CASE("two runs on 2 threads give bit-identical particle data", "[dem][threa
   }
 }
 
+TEST_CASE("a small case runs on fewer threads: 2 asked give the 1-thread bits", "[dem][threads]") {
+  Parameters p;
+  ParticleStore a = agitated_cloud(ar1(), 320, p, 13);
+  ParticleStore b = a, c = a;
+  p.threads = 1;
+  Engine ea(p, a);
+  p.threads = 2;  // the default min_particles_per_thread (1000) leaves one thread for 320 particles
+  Engine eb(p, b);
+  p.min_particles_per_thread = 100;
+  Engine ec(p, c);
+  INFO(eb.describe());
+  CHECK(eb.describe().find("threads 1 (of 2 asked") != std::string::npos);
+  CHECK(ec.describe().find("threads 2") != std::string::npos);
+  CHECK(ec.describe().find("asked") == std::string::npos);
+  ea.step(500);
+  eb.step(500);
+  ec.step(500);
+  CHECK(ea.statistics().pair_contacts > 0);
+  CHECK(identical(a, b));
+}
+
 TEST_CASE("a resumed run is bit-identical to the continuous run", "[dem][checkpoint]") {
   for (const Shape& shape : {ar1(), ar4()}) {
     for (int threads : {1, 2}) {
       Parameters p;
       ParticleStore a = agitated_cloud(shape, shape.is_rod() ? 500 : 1200, p, 5);
       p.threads = threads;
+      p.min_particles_per_thread = 100;  // really on 2 threads
       Engine ea(p, a);
       ea.step(700);
       ea.force_rebuild();  // at the checkpoint, in the continuous run too
