@@ -118,19 +118,13 @@ struct ContactBatch {
   std::vector<std::int32_t> k, i, j;
   std::vector<double> delta;
   Soa3 a, v, w, dw, shear, roll, arm_i, arm_j, force, torque_i, torque_j;
-  // rods: every list entry of the batch, for the vectorised segment distance
-  std::vector<std::int32_t> entry_i, entry_j, entry_k;
-  std::vector<double> entry_d2, entry_s;
-  Soa3 entry_r, entry_ui, entry_uj, entry_d;
   ContactBatch() { reserve(384); }
   void reserve(int n) {
     if (n <= capacity) return;
     capacity = n;
-    for (auto* v32 : {&k, &i, &j, &entry_i, &entry_j, &entry_k}) v32->resize(n);
-    for (auto* vd : {&delta, &entry_d2, &entry_s}) vd->resize(n);
-    for (Soa3* f : {&a, &v, &w, &dw, &shear, &roll, &arm_i, &arm_j, &force, &torque_i, &torque_j, &entry_r, &entry_ui,
-                    &entry_uj, &entry_d})
-      f->resize(n);
+    for (auto* v32 : {&k, &i, &j}) v32->resize(n);
+    delta.resize(n);
+    for (Soa3* f : {&a, &v, &w, &dw, &shear, &roll, &arm_i, &arm_j, &force, &torque_i, &torque_j}) f->resize(n);
   }
 };
 
@@ -477,7 +471,7 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
   Vec3* F = s.force.data();
   Vec3* T = s.torque.data();
   const double R = e.radius, a = e.half_segment, dt = e.params.dt;
-  const double contact2 = 4.0 * R * R, large2 = R * R;
+  const double contact2 = 4.0 * R * R, large2 = R * R, centre2 = (2.0 * R + 2.0 * a) * (2.0 * R + 2.0 * a);
   const double tiny = 1e-12 * R;
   const bool limit = e.params.contact.limit_normal_force;
   const ContactLaw& pl = e.laws.pair;
@@ -495,15 +489,9 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
   const int capacity = batch.capacity;
   const Soa3Ref ba(batch.a), bv(batch.v), bw(batch.w), bdw(batch.dw), bshear(batch.shear), broll(batch.roll),
       barm_i(batch.arm_i), barm_j(batch.arm_j), bforce(batch.force), btorque_i(batch.torque_i), btorque_j(batch.torque_j);
-  const Soa3Ref er(batch.entry_r), eui(batch.entry_ui), euj(batch.entry_uj), ed(batch.entry_d);
   std::int32_t* __restrict bk = batch.k.data();
   std::int32_t* __restrict bi = batch.i.data();
   std::int32_t* __restrict bj = batch.j.data();
-  std::int32_t* __restrict eik = batch.entry_k.data();
-  std::int32_t* __restrict eii = batch.entry_i.data();
-  std::int32_t* __restrict eij = batch.entry_j.data();
-  double* __restrict ed2 = batch.entry_d2.data();
-  double* __restrict es = batch.entry_s.data();
   double* __restrict bdelta = batch.delta.data();
   Vec3 no_roll;
 
@@ -542,63 +530,50 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
           ++n;
         }
       } else {
-        const Vec3 ui = u[i];
+        // rods: the exact segment distance per entry (scalar, branching closest_points: cheaper
+        // than a branch-free SIMD pass over every entry, see docs/dem.md)
+        const Vec3 vi = v[i], wi = w[i], ui = u[i];
         for (std::int32_t k = start[i]; k < start[i + 1]; ++k, ++m) {
           const std::int32_t j = partner[k];
-          er.put(m, x[j] - xi);
-          eui.put(m, ui);
-          euj.put(m, u[j]);
-          eik[m] = k;
-          eii[m] = i;
-          eij[m] = j;
+          const Vec3 r = x[j] - xi;
+          const Vec3 uj = u[j];
+          double d2 = contact2;
+          SegmentParameters cp;
+          Vec3 d;
+          if (norm2(r) < centre2) {
+            cp = closest_points(r, ui, a, uj, a);
+            d = r + cp.t * uj - cp.s * ui;
+            d2 = norm2(d);
+          }
+          if (d2 >= contact2) {
+            forget<Rolling>(touching[k], shear[k], roll + k);
+            continue;
+          }
+          const double dist = std::sqrt(d2);
+          Vec3 nn;
+          if (dist > tiny) {
+            nn = d * (1.0 / dist);
+          } else {  // axes intersect: normal to both axes, else along the centres, else any
+            const Vec3 c2 = cross(ui, uj);
+            const double lc = norm(c2), lr = norm(r);
+            nn = lc > 1e-9 ? c2 / lc : (lr > tiny ? r / lr : any_normal(ui));
+          }
+          const double delta = 2.0 * R - dist;
+          large += delta > R;
+          const Vec3 arm_i = cp.s * ui + (R - 0.5 * delta) * nn, arm_j = arm_i - r;
+          ba.put(n, nn);
+          bdelta[n] = delta;
+          bv.put(n, vi + cross(wi, arm_i) - v[j] - cross(w[j], arm_j));
+          barm_i.put(n, arm_i);
+          barm_j.put(n, arm_j);
+          bdw.put(n, wi - w[j]);
+          bshear.put(n, shear[k]);
+          broll.put(n, Rolling == RollingModel::epsd2 ? roll[k] : no_roll);
+          bk[n] = k;
+          bi[n] = i;
+          bj[n] = j;
+          ++n;
         }
-      }
-    }
-    if constexpr (Rod) {
-      // 1b. segment distances of every entry, vectorised (branch-free closest_points)
-#pragma omp simd
-      for (int q = 0; q < m; ++q) {
-        const Vec3 r = er.get(q), ui = eui.get(q), uj = euj.get(q);
-        const SegmentParameters cp = closest_points(r, ui, a, uj, a);
-        const Vec3 d = r + cp.t * uj - cp.s * ui;
-        ed.put(q, d);
-        ed2[q] = norm2(d);
-        es[q] = cp.s;
-      }
-      // 1c. the touching entries become contacts
-      for (int q = 0; q < m; ++q) {
-        const std::int32_t k = eik[q], i = eii[q], j = eij[q];
-        const double d2 = ed2[q];
-        if (d2 >= contact2) {
-          forget<Rolling>(touching[k], shear[k], roll + k);
-          continue;
-        }
-        const Vec3 r = er.get(q), ui = eui.get(q), d = ed.get(q);
-        const double dist = std::sqrt(d2);
-        Vec3 nn;
-        if (dist > tiny) {
-          nn = d * (1.0 / dist);
-        } else {  // axes intersect: normal to both axes, else along the centres, else any
-          const Vec3 c2 = cross(ui, euj.get(q));
-          const double lc = norm(c2), lr = norm(r);
-          nn = lc > 1e-9 ? c2 / lc : (lr > tiny ? r / lr : any_normal(ui));
-        }
-        const double delta = 2.0 * R - dist;
-        large += delta > R;
-        const Vec3 arm_i = es[q] * ui + (R - 0.5 * delta) * nn, arm_j = arm_i - r;
-        const Vec3 wi = w[i], wj = w[j];
-        ba.put(n, nn);
-        bdelta[n] = delta;
-        bv.put(n, v[i] + cross(wi, arm_i) - v[j] - cross(wj, arm_j));
-        barm_i.put(n, arm_i);
-        barm_j.put(n, arm_j);
-        bdw.put(n, wi - wj);
-        bshear.put(n, shear[k]);
-        broll.put(n, Rolling == RollingModel::epsd2 ? roll[k] : no_roll);
-        bk[n] = k;
-        bi[n] = i;
-        bj[n] = j;
-        ++n;
       }
     }
     // 2. the contact law, vectorised

@@ -28,32 +28,33 @@ inline double distance2(double r2, double p, double q, double c, double s, doubl
 }
 }  // namespace detail
 
-//! Closest points for r = r_j - r_i (both segments centred at r_i and r_j). Written without
-//! branches (every candidate is computed, the answer chosen by selects) so that loops over pairs
-//! vectorise; the numbers are those of the obvious branching code.
+//! Closest points for r = r_j - r_i (both segments centred at r_i and r_j).
 inline SegmentParameters closest_points(const Vec3& r, const Vec3& u_i, double a_i, const Vec3& u_j, double a_j) {
   using detail::clamp_to;
   const double c = dot(u_i, u_j), p = dot(r, u_i), q = dot(r, u_j);
   const double D = 1.0 - c * c;
-  const bool general = D > kParallelLimit;
-  // general case: the unconstrained optimum, else the better of the two edges (clamp one
-  // parameter, project the other and clamp it, re-project the first)
-  const double Dg = general ? D : 1.0;
-  const double s0 = (p - c * q) / Dg, t0 = (c * p - q) / Dg;
-  const bool inside = std::abs(s0) <= a_i && std::abs(t0) <= a_j;
-  const double t1 = clamp_to(c * clamp_to(s0, a_i) - q, a_j);
-  const double s1 = clamp_to(p + c * t1, a_i);
-  const double s2 = clamp_to(p + c * clamp_to(t0, a_j), a_i);
-  const double t2 = clamp_to(c * s2 - q, a_j);
-  const double r2 = dot(r, r);
-  const bool first = detail::distance2(r2, p, q, c, s1, t1) <= detail::distance2(r2, p, q, c, s2, t2);
-  const double sg = inside ? s0 : (first ? s1 : s2), tg = inside ? t0 : (first ? t1 : t2);
-  // parallel (or anti-parallel): segment j projects onto axis i as [p - a_j, p + a_j]; take the
-  // midpoint of the overlap, or the nearer end
+  if (D > kParallelLimit) {
+    const double s0 = (p - c * q) / D, t0 = (c * p - q) / D;
+    if (std::abs(s0) <= a_i && std::abs(t0) <= a_j) return {s0, t0};
+    // Edge 1: clamp s, project t, re-project s. Edge 2: clamp t, project s, re-project t.
+    double s1 = clamp_to(s0, a_i);
+    const double t1 = clamp_to(c * s1 - q, a_j);
+    s1 = clamp_to(p + c * t1, a_i);
+    double t2 = clamp_to(t0, a_j);
+    const double s2 = clamp_to(p + c * t2, a_i);
+    t2 = clamp_to(c * s2 - q, a_j);
+    const double r2 = dot(r, r);
+    if (detail::distance2(r2, p, q, c, s1, t1) <= detail::distance2(r2, p, q, c, s2, t2)) return {s1, t1};
+    return {s2, t2};
+  }
+  // Parallel (or anti-parallel): segment j projects onto axis i as [p - a_j, p + a_j].
   const double lo = std::max(-a_i, p - a_j), hi = std::min(a_i, p + a_j);
-  const double sp = lo <= hi ? 0.5 * (lo + hi) : (p > 0.0 ? a_i : -a_i);
-  const double tp = clamp_to(c * sp - q, a_j);
-  return {general ? sg : sp, general ? tg : tp};
+  double s;
+  if (lo <= hi)
+    s = 0.5 * (lo + hi);
+  else
+    s = p > 0.0 ? a_i : -a_i;
+  return {s, clamp_to(c * s - q, a_j)};
 }
 
 //! Parameter of the point of segment r_i + s u_i, |s| <= a, closest to x (sphere-rod contacts).
