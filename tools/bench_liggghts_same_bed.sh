@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# LIGGGHTS and fluidbed on one and the same dense sphere bed, interleaved (no settling of either code):
+# the bed file (default: fluidbed bench dem's cached sphere bed) is written as a LIGGGHTS data file
+# (positions; LIGGGHTS' histories start at zero) and timed with the anchor's in.params / in.model;
+# fluidbed runs `bench dem --state dense` on its cached bed (the same file by default).
+# Usage: tools/bench_liggghts_same_bed.sh [BUILD_DIR]     (default build/)
+#   env: BED (a sphere particle-state file)  REPS (3)  NSTEPS (1000)  NPS ("1 2")
+#        WORK_DIR (default ./liggghts-bench, gitignored)  SHARED (default ../shared)
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD=${1:-build}
+FLUIDBED=$(cd "$BUILD" && pwd)/fluidbed
+SHARED=${SHARED:-$ROOT/../shared}
+[ -x "$FLUIDBED" ] || { echo "bench_liggghts_same_bed: $FLUIDBED not found; build first" >&2; exit 2; }
+command -v liggghts >/dev/null && command -v mpirun >/dev/null || {
+  echo "bench_liggghts_same_bed: liggghts and mpirun are needed (tools/setup.sh --with-bench)" >&2; exit 2; }
+REPS=${REPS:-3}; NSTEPS=${NSTEPS:-1000}; NPS=${NPS:-"1 2"}
+WORK_DIR=${WORK_DIR:-$PWD/liggghts-bench}
+"$FLUIDBED" bench dem --shape sphere --state dense --steps 100 --json > /dev/null  # settles and caches once
+CACHE=${XDG_CACHE_HOME:-$HOME/.cache}/fluidbed
+BED=${BED:-$(ls -t "$CACHE"/bench-dem-sphere-*.h5 | head -1)}
+mkdir -p "$WORK_DIR/out"
+cp "$SHARED"/bench/liggghts/in.params "$SHARED"/bench/liggghts/in.model "$WORK_DIR"/
+/usr/bin/python3 - "$BED" "$WORK_DIR/bed.data" <<'PY'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    g = f["particles"]
+    if str(g.attrs["shape"]) not in ("sphere", "b'sphere'"):
+        sys.exit("bench_liggghts_same_bed: %s is not a sphere bed" % sys.argv[1])
+    x, d, rho = np.asarray(g["position"]), float(g.attrs["diameter"]), float(g.attrs["density"])
+with open(sys.argv[2], "w") as o:
+    o.write("fluidbed bed %s\n\n%d atoms\n2 atom types\n\n0 0.15 xlo xhi\n0 0.15 ylo yhi\n0 1.05 zlo zhi\n\nAtoms\n\n" % (sys.argv[1], len(x)))
+    for k, p in enumerate(x):
+        o.write("%d 1 %.17g %.17g %.17g %.17g %.17g\n" % (k + 1, d, rho, p[0], p[1], p[2]))
+PY
+cat > "$WORK_DIR/in.samebed" <<'EOF'
+include in.params
+variable nsteps index 1000
+units si
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+processors * * 1
+read_data bed.data
+neighbor ${skin} bin
+neigh_modify delay 0 every 1 check yes
+include in.model
+timestep ${dt}
+thermo_style custom step atoms ke v_vrms c_zmax v_zcm c_ncavg cpu
+thermo ${nsteps}
+thermo_modify lost error norm no
+run ${nsteps}
+EOF
+RUNAS=""; [ "$(id -u)" = 0 ] && RUNAS="--allow-run-as-root"
+cd "$WORK_DIR"
+: > out/samebed.txt
+for rep in $(seq 1 "$REPS"); do
+  for np in $NPS; do
+    echo "== rep $rep, $np ranks/threads; $(uptime)" >&2
+    mpirun $RUNAS --bind-to core -np "$np" liggghts -in in.samebed -var nsteps "$NSTEPS" -log "out/samebed_np${np}_r${rep}.log" -screen none
+    l=$(grep "Loop time" "out/samebed_np${np}_r${rep}.log" | awk '{print $4 / $9 / $12 * 1e6}')
+    c=$(grep -B1 "Loop time" "out/samebed_np${np}_r${rep}.log" | head -1 | awk '{print $7}')
+    echo "== $(uptime)" >&2
+    f=$("$FLUIDBED" bench dem --shape sphere --state dense --threads "$np" --steps "$NSTEPS" --json |
+        /usr/bin/python3 -c 'import json,sys; r=json.load(sys.stdin); print(r["us_per_particle_step"], r["contacts_per_particle"])')
+    echo "$np $l $c $f" | tee -a out/samebed.txt >&2
+  done
+done
+/usr/bin/python3 - out/samebed.txt <<'PY'
+import statistics, sys
+rows = {}
+for line in open(sys.argv[1]):
+    np_, l, lc, f, fc = line.split()
+    rows.setdefault(int(np_), []).append((float(l), float(lc), float(f), float(fc)))
+print("| ranks = threads | LIGGGHTS us/p-step (all) | fluidbed us/p-step (all) | LIGGGHTS / fluidbed (median of pairs) | contacts/particle LIGGGHTS, fluidbed |")
+print("|---|---|---|---|---|")
+for np_, rs in sorted(rows.items()):
+    print("| %d | %s | %s | %.2f | %.2f, %.2f |" % (np_, " ".join("%.4f" % r[0] for r in rs), " ".join("%.4f" % r[2] for r in rs),
+          statistics.median(r[0] / r[2] for r in rs), statistics.median(r[1] for r in rs), statistics.median(r[3] for r in rs)))
+PY
