@@ -113,10 +113,13 @@ TEST_CASE("the variants differ only where they must") {
   CHECK(all_within(mp_do, {"/hydrodynamics/lift", "/hydrodynamics/torque", "/description"}));
   CHECK(mp_do.count("/hydrodynamics/lift"));
   CHECK(mp_do.count("/hydrodynamics/torque"));
-  // AR-1 and AR-4 SP: the particle, its bed, its U_mf, and the AR-4-only lift and torque; same drag.
+  // AR-1 and AR-4 SP: the particle, its bed (file, insertion method, the speed below which it counts
+  // as settled: one AR-4 rod keeps rocking, cases/mema2020/README.md), its U_mf, and the AR-4-only
+  // lift and torque; same drag.
   const auto ar1_sp = differences(ar1, sp);
   CHECK(all_within(ar1_sp, {"/description", "/particles/shape", "/particles/diameter", "/particles/length",
-                            "/particles/initial/file", "/particles/initial/generate/method", "/fluid/inlet/u_mf",
+                            "/particles/initial/file", "/particles/initial/generate/method",
+                            "/particles/initial/generate/max_speed", "/fluid/inlet/u_mf",
                             "/hydrodynamics/lift", "/hydrodynamics/torque"}));
   CHECK(ar1.json().at("/hydrodynamics/drag"_json_pointer) == sp.json().at("/hydrodynamics/drag"_json_pointer));
 }

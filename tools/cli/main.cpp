@@ -1,6 +1,9 @@
 // `fluidbed`: the command-line entry point. Dispatches to the subcommands of commands.hpp and maps
 // errors to exit codes (DESIGN.md §4): 0 success, 1 failure while running, 2 bad input.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -102,8 +105,27 @@ int dispatch(std::vector<std::string> argv) {
 }  // namespace
 }  // namespace fluidbed::cli
 
+namespace {
+
+// libgomp's default waiting is active: a thread at a barrier spins for a while before it sleeps.
+// On a machine with more runnable threads than cores (a shared workstation, ctest -j, a sweep of
+// several runs) the spinning thread takes the core of the one it waits for, and each of the DEM's
+// and the fluid's per-step barriers then costs a scheduler slice: 2-thread runs measured 5-30x
+// slower than 1 thread (docs/dem.md, Threads). Passive waiting costs a few microseconds per
+// barrier and nothing under load. libgomp reads OMP_WAIT_POLICY once, when it is loaded, before
+// main(): so, unless the user chose a policy, set it and start again. FLUIDBED_NO_REEXEC=1 (or an
+// OMP_WAIT_POLICY of one's own) keeps the process as it is.
+void choose_omp_wait_policy(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("FLUIDBED_NO_REEXEC")) return;
+  if (::setenv("OMP_WAIT_POLICY", "passive", 1) != 0 || ::setenv("FLUIDBED_NO_REEXEC", "1", 1) != 0) return;
+  ::execv("/proc/self/exe", argv);  // returns only on failure: then go on with the active policy
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace fluidbed;
+  choose_omp_wait_policy(argv);
   try {
     return cli::dispatch(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const InputError& e) {
