@@ -4,7 +4,9 @@
 # (positions; LIGGGHTS' histories start at zero) and timed with the anchor's in.params / in.model;
 # fluidbed runs `bench dem --state dense` on its cached bed (the same file by default).
 # Usage: tools/bench_liggghts_same_bed.sh [BUILD_DIR]     (default build/)
-#   env: BED (a sphere particle-state file)  REPS (3)  NSTEPS (1000)  NPS ("1 2")
+#   env: BED (a sphere particle-state file)  REPS (3)  NSTEPS (1000)  NPS ("1 2")  STATE (dense | agitated:
+#        0.95 m g upward and velocities redrawn from N(0, 0.3 m/s) every 100 steps, the redraw untimed,
+#        as in.bench of the anchor)
 #        WORK_DIR (default ./liggghts-bench, gitignored)  SHARED (default ../shared)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -14,7 +16,8 @@ SHARED=${SHARED:-$ROOT/../shared}
 [ -x "$FLUIDBED" ] || { echo "bench_liggghts_same_bed: $FLUIDBED not found; build first" >&2; exit 2; }
 command -v liggghts >/dev/null && command -v mpirun >/dev/null || {
   echo "bench_liggghts_same_bed: liggghts and mpirun are needed (tools/setup.sh --with-bench)" >&2; exit 2; }
-REPS=${REPS:-3}; NSTEPS=${NSTEPS:-1000}; NPS=${NPS:-"1 2"}
+REPS=${REPS:-3}; NSTEPS=${NSTEPS:-1000}; NPS=${NPS:-"1 2"}; STATE=${STATE:-dense}
+[[ "$STATE" == dense || "$STATE" == agitated ]] || { echo "bench_liggghts_same_bed: STATE must be dense or agitated" >&2; exit 2; }
 WORK_DIR=${WORK_DIR:-$PWD/liggghts-bench}
 "$FLUIDBED" bench dem --shape sphere --state dense --steps 100 --json > /dev/null  # settles and caches once
 CACHE=${XDG_CACHE_HOME:-$HOME/.cache}/fluidbed
@@ -49,9 +52,28 @@ neigh_modify delay 0 every 1 check yes
 include in.model
 timestep ${dt}
 thermo_style custom step atoms ke v_vrms c_zmax v_zcm c_ncavg cpu
-thermo ${nsteps}
 thermo_modify lost error norm no
+jump SELF ${state}
+label dense
+thermo ${nsteps}
 run ${nsteps}
+jump SELF done
+label agitated
+variable seg index 100
+variable fup equal 0.95*${m}*9.81
+fix lift all addforce 0.0 0.0 ${fup}
+variable vxa atom 0.3*normal(0.0,1.0,12347)
+variable vya atom 0.3*normal(0.0,1.0,23459)
+variable vza atom 0.3*normal(0.0,1.0,34583)
+thermo ${seg}
+variable nseg equal ${nsteps}/${seg}
+variable iseg loop ${nseg}
+label segloop
+velocity all set v_vxa v_vya v_vza units box
+run ${seg} pre no post no
+next iseg
+jump SELF segloop
+label done
 EOF
 RUNAS=""; [ "$(id -u)" = 0 ] && RUNAS="--allow-run-as-root"
 cd "$WORK_DIR"
@@ -59,11 +81,12 @@ cd "$WORK_DIR"
 for rep in $(seq 1 "$REPS"); do
   for np in $NPS; do
     echo "== rep $rep, $np ranks/threads; $(uptime)" >&2
-    mpirun $RUNAS --bind-to core -np "$np" liggghts -in in.samebed -var nsteps "$NSTEPS" -log "out/samebed_np${np}_r${rep}.log" -screen none
-    l=$(grep "Loop time" "out/samebed_np${np}_r${rep}.log" | awk '{print $4 / $9 / $12 * 1e6}')
-    c=$(grep -B1 "Loop time" "out/samebed_np${np}_r${rep}.log" | head -1 | awk '{print $7}')
+    mpirun $RUNAS --bind-to core -np "$np" liggghts -in in.samebed -var nsteps "$NSTEPS" -var state "$STATE" -log "out/samebed_np${np}_r${rep}.log" -screen none
+    # every "Loop time of T on P procs for S steps with N atoms" line (one, or one per agitated segment)
+    l=$(grep "Loop time" "out/samebed_np${np}_r${rep}.log" | awk '{t += $4; s += $9; n = $12} END {print t / s / n * 1e6}')
+    c=$(grep -B1 "Loop time" "out/samebed_np${np}_r${rep}.log" | grep -v "Loop time" | grep -v "^--" | awk '{c += $7; k++} END {print c / k}')
     echo "== $(uptime)" >&2
-    f=$("$FLUIDBED" bench dem --shape sphere --state dense --threads "$np" --steps "$NSTEPS" --json |
+    f=$("$FLUIDBED" bench dem --shape sphere --state "$STATE" --threads "$np" --steps "$NSTEPS" --json |
         /usr/bin/python3 -c 'import json,sys; r=json.load(sys.stdin); print(r["us_per_particle_step"], r["contacts_per_particle"])')
     echo "$np $l $c $f" | tee -a out/samebed.txt >&2
   done
