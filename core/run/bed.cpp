@@ -5,6 +5,7 @@
 #include "common/errors.hpp"
 #include "common/log.hpp"
 #include "dem/bed.hpp"
+#include "dem/state_io.hpp"
 #include "io/sha256.hpp"
 #include "io/state_file.hpp"
 #include "particles/case_reader.hpp"
@@ -80,7 +81,7 @@ InitialBed initial_bed(const Case& c, int threads) {
       bed.particles = std::move(state.particles);
       const h5::File f = h5::File::open(file);
       if (f.has_group("dem")) {
-        bed.contacts = read_contact_state(f.open_group("dem"));
+        bed.contacts = dem::read_contact_state(f.open_group("dem"));
         bed.contacts->step = 0;
       }
       bed.provenance = {{"source", "file"},
@@ -105,7 +106,7 @@ InitialBed initial_bed(const Case& c, int threads) {
       h5::Group g = f.create_group("particles");
       io::write_particles(g, bed.particles);
       h5::Group d = f.create_group("dem");
-      write_contact_state(d, *bed.contacts);
+      dem::write_contact_state(d, *bed.contacts);
     });
     bed.provenance["file"] = std::filesystem::absolute(file).string();
     bed.provenance["sha256"] = io::sha256_file(file);

@@ -1,74 +1,13 @@
 #include "run/checkpoint.hpp"
 
 #include "common/errors.hpp"
+#include "dem/state_io.hpp"
 #include "io/state_file.hpp"
 
 namespace fluidbed::run {
-namespace {
 
-std::vector<Vec3> read_vec3s(const h5::Group& g, const std::string& name, std::size_t n) {
-  h5::Dims dims;
-  const auto raw = g.read_dataset<double>(name, &dims);
-  if (dims.size() != 2 || dims[0] != n || dims[1] != 3)
-    throw InputError(g.where() + "/" + name + ": expected shape " + std::to_string(n) + " x 3");
-  return h5::to_vec3(raw, g.where() + "/" + name);
-}
-
-}  // namespace
-
-void write_contact_state(h5::Group& g, const dem::ContactState& c) {
-  g.set_attribute("step", c.step);
-  const std::size_t np = c.pairs.size(), nw = c.walls.size(), n = c.ids.size();
-  std::vector<std::int64_t> id_a(np), id_b(np), wid(nw);
-  std::vector<std::int32_t> wall(nw), cap(nw);
-  std::vector<Vec3> shear(np), roll(np), wshear(nw), wroll(nw);
-  for (std::size_t k = 0; k < np; ++k) {
-    id_a[k] = c.pairs[k].id_a;
-    id_b[k] = c.pairs[k].id_b;
-    shear[k] = c.pairs[k].shear;
-    roll[k] = c.pairs[k].roll;
-  }
-  for (std::size_t k = 0; k < nw; ++k) {
-    wid[k] = c.walls[k].id;
-    wall[k] = c.walls[k].wall;
-    cap[k] = c.walls[k].cap;
-    wshear[k] = c.walls[k].shear;
-    wroll[k] = c.walls[k].roll;
-  }
-  g.write_dataset<std::int64_t>("pairs/id_a", {np}, id_a, "1");
-  g.write_dataset<std::int64_t>("pairs/id_b", {np}, id_b, "1");
-  g.write_dataset<double>("pairs/shear", {np, 3}, h5::as_doubles(shear), "m");
-  g.write_dataset<double>("pairs/roll", {np, 3}, h5::as_doubles(roll), "N m");
-  g.write_dataset<std::int64_t>("walls/id", {nw}, wid, "1");
-  g.write_dataset<std::int32_t>("walls/wall", {nw}, wall, "1");
-  g.write_dataset<std::int32_t>("walls/cap", {nw}, cap, "1");
-  g.write_dataset<double>("walls/shear", {nw, 3}, h5::as_doubles(wshear), "m");
-  g.write_dataset<double>("walls/roll", {nw, 3}, h5::as_doubles(wroll), "N m");
-  g.write_dataset<std::int64_t>("ids", {n}, c.ids, "1");
-  g.write_dataset<double>("force", {n, 3}, h5::as_doubles(c.force), "N");
-  g.write_dataset<double>("torque", {n, 3}, h5::as_doubles(c.torque), "N m");
-}
-
-dem::ContactState read_contact_state(const h5::Group& g) {
-  dem::ContactState c;
-  c.step = g.int_attribute("step");
-  const auto id_a = g.read_dataset<std::int64_t>("pairs/id_a");
-  const auto id_b = g.read_dataset<std::int64_t>("pairs/id_b");
-  const std::size_t np = id_a.size();
-  if (id_b.size() != np) throw InputError(g.where() + "/pairs: id_a and id_b differ in length");
-  const auto shear = read_vec3s(g, "pairs/shear", np), roll = read_vec3s(g, "pairs/roll", np);
-  for (std::size_t k = 0; k < np; ++k) c.pairs.push_back({id_a[k], id_b[k], shear[k], roll[k]});
-  const auto wid = g.read_dataset<std::int64_t>("walls/id");
-  const std::size_t nw = wid.size();
-  const auto wall = g.read_dataset<std::int32_t>("walls/wall"), cap = g.read_dataset<std::int32_t>("walls/cap");
-  if (wall.size() != nw || cap.size() != nw) throw InputError(g.where() + "/walls: arrays differ in length");
-  const auto wshear = read_vec3s(g, "walls/shear", nw), wroll = read_vec3s(g, "walls/roll", nw);
-  for (std::size_t k = 0; k < nw; ++k) c.walls.push_back({wid[k], wall[k], cap[k], wshear[k], wroll[k]});
-  c.ids = g.read_dataset<std::int64_t>("ids");
-  c.force = read_vec3s(g, "force", c.ids.size());
-  c.torque = read_vec3s(g, "torque", c.ids.size());
-  return c;
-}
+// Contact histories: dem::write_contact_state / dem::read_contact_state (dem/state_io.hpp), the
+// layout that bed files use too.
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp,
                       const std::function<void(h5::Group&)>& extra) {
@@ -81,7 +20,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp,
     h5::Group p = f.create_group("particles");
     io::write_particles(p, cp.particles);
     h5::Group d = f.create_group("dem");
-    write_contact_state(d, cp.contacts);
+    dem::write_contact_state(d, cp.contacts);
     h5::Group s = f.create_group("series");
     cp.series.write(s);
     h5::Group o = f.create_group("output");
@@ -108,7 +47,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, const std::functio
     throw InputError(path.string() + ": attribute timing is not JSON: " + e.what());
   }
   cp.particles = io::read_particles(f.open_group("particles"));
-  cp.contacts = read_contact_state(f.open_group("dem"));
+  cp.contacts = dem::read_contact_state(f.open_group("dem"));
   cp.series = io::Series::read(f.open_group("series"));
   cp.particle_times = f.read_dataset<double>("output/particle_times");
   cp.fluid_times = f.read_dataset<double>("output/fluid_times");

@@ -37,10 +37,6 @@ struct Checkpoint {
   std::vector<double> particle_times, fluid_times;
 };
 
-//! Contact histories in an HDF5 group (the layout of dem/state_io.hpp, shared by checkpoints and bed files).
-void write_contact_state(h5::Group& group, const dem::ContactState& state);
-dem::ContactState read_contact_state(const h5::Group& group);
-
 //! Writes a checkpoint atomically. `extra` (may be empty) writes the /stages group of further stages.
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp,
                       const std::function<void(h5::Group& stages)>& extra = {});
