@@ -21,6 +21,7 @@
 #include "common/errors.hpp"
 #include "common/files.hpp"
 #include "common/log.hpp"
+#include "io/manifest.hpp"
 #include "io/results.hpp"
 #include "registry/registry.hpp"
 
@@ -123,26 +124,6 @@ struct StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
 };
 
-std::string duration_text(double s) {
-  char buf[64];
-  if (!std::isfinite(s) || s < 0) return "?";
-  if (s < 60)
-    std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 3600)
-    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  return buf;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::string quoted(const std::string& s) {
   if (!s.empty() && s.find_first_of(" \t\"'\\$`") == std::string::npos) return s;
@@ -292,7 +273,7 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
     for (const auto& a : argv) command += (command.empty() ? "" : " ") + quoted(a);
     {
       std::ofstream header(log, std::ios::app);
-      header << "==== fluidbed compare, " << utc_now() << ": " << command << "\n";
+      header << "==== fluidbed compare, " << io::utc_timestamp() << ": " << command << "\n";
     }
     Running r;
     r.task = task;
@@ -435,6 +416,18 @@ std::vector<PlanLine> dry_run(const Sweep& sweep, const fs::path& out) {
     lines.push_back(line);
   }
   return lines;
+}
+
+std::string duration_text(double s) {
+  char buf[64];
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  return buf;
 }
 
 }  // namespace fluidbed::sweep

@@ -47,6 +47,9 @@ std::vector<std::string> case_differences(const std::filesystem::path& dir, cons
 //! Threads per run: `requested`, else max(1, cores / jobs), with cores the CPUs this process may
 //! use (sched_getaffinity).
 int threads_per_run(int jobs, std::optional<int> requested);
+
+//! A wall time for people: "12.3 s", "4 min 05 s", "2 h 07 min"; "?" if not finite or negative.
+std::string duration_text(double seconds);
 int available_cores();
 
 struct RunnerOptions {

@@ -70,18 +70,7 @@ std::string fmt(const ojson& v, const char* format) {
   return buf;
 }
 
-std::string duration(const ojson& v) {
-  if (!v.is_number()) return "—";
-  const double s = v.get<double>();
-  char buf[64];
-  if (s < 60)
-    std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 3600)
-    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  return buf;
-}
+std::string duration(const ojson& v) { return v.is_number() ? duration_text(v.get<double>()) : "—"; }
 
 // A Markdown table cell: no '|' or line break inside.
 std::string cell(const std::string& s) {
