@@ -16,7 +16,9 @@ void init(const std::string& level) {
   }
   logger->set_pattern("[%H:%M:%S.%e] %^%l%$: %v");
   logger->set_level(spdlog::level::from_str(level));
-  logger->flush_on(spdlog::level::warn);
+  // Every line at info and above is flushed at once: a killed run keeps its log (lines come
+  // seconds apart, so the flush costs nothing measurable).
+  logger->flush_on(spdlog::level::info);
 }
 
 void add_file(const std::string& path) {

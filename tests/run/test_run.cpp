@@ -236,6 +236,8 @@ TEST_CASE("run: resume after kill -9 at a random moment is bit-identical to an u
     CHECK(std::isfinite(f.open_dataset("particles/position").read_rows<double>(times.size() - 1, 1)[0]));
   }
   INFO("killed at t = " << before["simulated_time_s"]);
+  // The log of the killed run holds what it said before the kill (flushed per line, not lost in a buffer).
+  CHECK(read_text_file(dir / "killed" / "run.log").find("pipeline:") != std::string::npos);
 
   const Cli resumed = cli({"run", "--resume", "killed"}, dir);
   INFO(resumed.err);
