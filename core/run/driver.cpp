@@ -361,7 +361,8 @@ class Simulation {
           snapshot();
           publish("running");
         }
-        if (!end && step % schedule_.checkpoint_every == 0) checkpoint();
+        // A checkpoint at the end too, from which `--resume --set /time/end=T` runs on.
+        if (end || step % schedule_.checkpoint_every == 0) checkpoint();
         progress.update(engine_.time(), end);
       }
       progress.finish();
@@ -664,12 +665,13 @@ RunResult run_case(const RunOptions& options) {
 
 RunResult resume_run(const std::filesystem::path& dir, std::optional<int> threads_requested,
                      const std::vector<std::string>& command_line, std::optional<bool> progress_on_terminal,
-                     const StageFactory& stage_factory) {
+                     const StageFactory& stage_factory, std::optional<double> new_end) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir.string() + ": no such results folder");
   const nlohmann::json previous = io::read_summary(dir);
-  if (previous.is_object() && previous.value("status", "") == "finished")
-    throw InputError(dir.string() + ": the run is finished; nothing to resume");
+  if (!new_end && previous.is_object() && previous.value("status", "") == "finished")
+    throw InputError(dir.string() + ": the run is finished; nothing to resume (to run it on: --resume " + dir.string() +
+                     " --set /time/end=T, T later than its end)");
   if (!std::filesystem::exists(dir / io::names::checkpoint, ec))
     throw InputError(dir.string() + ": no " + io::names::checkpoint +
                      " (the run stopped before its first checkpoint); start it again");
@@ -680,6 +682,17 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
     merged = nlohmann::json::parse(read_text_file(dir / io::names::case_json));
   } catch (const nlohmann::json::exception& e) {
     throw InputError((dir / io::names::case_json).string() + ": not valid JSON: " + e.what());
+  }
+  std::optional<double> old_end;
+  if (new_end) {
+    const nlohmann::json* end = merged.contains("time") ? &merged["time"] : nullptr;
+    if (!end || !end->contains("end") || !(*end)["end"].is_number())
+      throw InputError((dir / io::names::case_json).string() + ": /time/end: missing; cannot run the case on");
+    old_end = (*end)["end"].get<double>();
+    if (!std::isfinite(*new_end) || !(*new_end > *old_end))
+      throw InputError("fluidbed run --resume " + dir.string() + " --set /time/end=" + g(*new_end) +
+                       ": must be later than the run's end, " + g(*old_end) + " s");
+    merged["time"]["end"] = *new_end;
   }
   const Case c(merged, dir / io::names::case_json, {}, {dir / io::names::case_json});
   const StageFactory make_stages = stage_factory ? stage_factory : coupling::stage_factory();
@@ -716,11 +729,17 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   }
   io::ResultsFolder out(dir, make_header(c, particles, stages));
   out.set_analysis_info(mixing_info(c));
-  manifest["resumes"].push_back({{"time", io::utc_timestamp()},
+  nlohmann::json resume_entry = {{"time", io::utc_timestamp()},
                                  {"from_step", cp.step},
                                  {"from_time_s", cp.time},
                                  {"threads", threads},
-                                 {"command_line", command_line}});
+                                 {"command_line", command_line}};
+  if (new_end) {
+    out.write_json(io::names::case_json, merged);
+    resume_entry["end_s"] = {{"from", *old_end}, {"to", *new_end}};
+    spdlog::info("running on from the end {} s to {} s", g(*old_end), g(*new_end));
+  }
+  manifest["resumes"].push_back(resume_entry);
   out.write_json(io::names::manifest, manifest);
 
   Simulation sim(c, out, std::move(particles), std::move(stages), threads, stderr_is_terminal(progress_on_terminal));

@@ -45,11 +45,13 @@ struct RunResult {
 //! file (before any work), RunError for a failure while running (summary.json then says "failed").
 RunResult run_case(const RunOptions& options);
 
-//! `fluidbed run --resume DIR`: continues from DIR/checkpoint.h5. `threads` defaults to the
-//! run's own thread count (a different count still runs, but is not bit-identical).
+//! `fluidbed run --resume DIR [--set /time/end=T]`: continues from DIR/checkpoint.h5. `threads`
+//! defaults to the run's own thread count (a different count still runs, but is not bit-identical).
+//! `new_end` runs an unfinished or finished run on to a later end time T (case.json is rewritten);
+//! bit-identical to an uninterrupted run to T when the old end is a multiple of the checkpoint interval.
 RunResult resume_run(const std::filesystem::path& dir, std::optional<int> threads,
                      const std::vector<std::string>& command_line, std::optional<bool> progress_on_terminal = {},
-                     const StageFactory& stages = {});
+                     const StageFactory& stages = {}, std::optional<double> new_end = {});
 
 //! The default results folder of a case: runs/<case file name without .json> in the working folder.
 std::filesystem::path default_results_dir(const std::filesystem::path& case_file);

@@ -384,6 +384,36 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
     CHECK(a.read_dataset<double>(name) == b.read_dataset<double>(name));
 }
 
+TEST_CASE("compare: a sweep with a later /time/end runs its finished runs on, bit-identical to one long run") {
+  const fs::path dir = folder("run_on");
+  write_tiny_case(dir, 0.02);
+  write(dir / "short.json", R"({"name": "s", "groups": [{"cases": {"t": "tiny.json"}}]})");
+  write(dir / "long.json", R"({"name": "s", "set": {"/time/end": 0.04}, "groups": [{"cases": {"t": "tiny.json"}}]})");
+  REQUIRE(run_fluidbed({"compare", "short.json", "--threads", "1", "--no-plots"}, dir).rc == 0);
+  const fs::path run = dir / "runs" / "s" / "runs" / "t";
+
+  CHECK_THAT(run_fluidbed({"compare", "long.json", "--dry-run"}, dir).out, Catch::Contains("run on to t = 0.04 s"));
+  const Result on = run_fluidbed({"compare", "long.json", "--threads", "1", "--no-plots"}, dir);
+  INFO(on.err);
+  REQUIRE(on.rc == 0);
+  CHECK(rows(dir / "runs" / "s").at("t").at("status") == "finished");
+  CHECK(read_json(run / "summary.json")["simulated_time_s"].get<double>() == Approx(0.04));
+  CHECK_THAT(read_text_file(dir / "runs" / "s" / "logs" / "t.log"), Catch::Contains("--set /time/end=0.04"));
+  // An earlier end than the folder's is a different case, refused as such.
+  const Result back = run_fluidbed({"compare", "short.json", "--threads", "1", "--no-plots"}, dir);
+  CHECK(back.rc == 1);
+  CHECK_THAT(rows(dir / "runs" / "s").at("t").at("error").get<std::string>(),
+             Catch::Contains("differs at /time/end (folder: 0.04, sweep: 0.02)"));
+
+  // The same run without a stop at 0.02 s (a multiple of the checkpoint interval, 0.01 s).
+  const Result ref = run_fluidbed({"run", "tiny.json", "--out", "ref", "--set", "/time/end=0.04", "--threads", "1"}, dir);
+  REQUIRE(ref.rc == 0);
+  const h5::File a = h5::File::open(run / "results.h5"), b = h5::File::open(dir / "ref" / "results.h5");
+  for (const char* name : {"series/time", "series/mixing_entropy", "series/kinetic_energy", "series/bed_height",
+                           "particles/time", "particles/position", "particles/velocity"})
+    CHECK(a.read_dataset<double>(name) == b.read_dataset<double>(name));
+}
+
 TEST_CASE("compare: a folder of another case is refused, a run stopped before its first checkpoint starts again") {
   const fs::path dir = folder("refuse");
   write_tiny_case(dir, 0.01);

@@ -268,6 +268,53 @@ TEST_CASE("run: resume after kill -9 at a random moment is bit-identical to an u
   CHECK(read_json(dir / "killed" / "manifest.json")["resumes"].size() == 1);
 }
 
+TEST_CASE("run: a finished run runs on to a later end (--resume --set /time/end) bit-identical to one long run") {
+  const fs::path dir = scratch("run_extend");
+  const fs::path long_case = tiny_case(dir / "long", 0.06), short_case = tiny_case(dir / "short", 0.04);
+  REQUIRE(cli({"run", long_case.string(), "--out", "whole", "--threads", "1"}, dir / "long").status == 0);
+  REQUIRE(cli({"run", short_case.string(), "--out", "run", "--threads", "1"}, dir / "short").status == 0);
+  const fs::path run = dir / "short" / "run";
+
+  // Refused with the reason, and nothing changed: an earlier end, another override, a non-number.
+  for (const char* bad : {"/time/end=0.03", "/time/dem_step=2e-5", "/time/end=soon"}) {
+    const Cli r = cli({"run", "--resume", "run", "--set", bad}, dir / "short");
+    INFO(bad << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--set " + std::string(bad)) != std::string::npos);
+  }
+  CHECK(read_json(run / "case.json")["time"]["end"] == 0.04);
+  CHECK(cli({"run", "--resume", "run"}, dir / "short").err.find("--set /time/end=T") != std::string::npos);
+
+  const Cli on = cli({"run", "--resume", "run", "--set", "/time/end=0.06"}, dir / "short");
+  INFO(on.err);
+  REQUIRE(on.status == 0);
+  CHECK(read_json(run / "case.json")["time"]["end"] == 0.06);
+  const Json manifest = read_json(run / "manifest.json");
+  REQUIRE(manifest["resumes"].size() == 1);
+  CHECK(manifest["resumes"][0]["end_s"]["from"] == 0.04);
+  CHECK(manifest["resumes"][0]["from_time_s"].get<double>() == Approx(0.04));  // the checkpoint at the old end
+
+  // 0.04 s is a multiple of the checkpoint interval (0.02 s): the same steps as the long run.
+  h5::File a = h5::File::open(dir / "long" / "whole" / "results.h5"), b = h5::File::open(run / "results.h5");
+  std::vector<std::string> na, nb;
+  collect_datasets(a, "", na);
+  collect_datasets(b, "", nb);
+  REQUIRE(na == nb);
+  int compared = 0;
+  for (const auto& name : na) {
+    if (name.rfind("series/wall_time_", 0) == 0) continue;
+    INFO(name);
+    const auto va = a.read_dataset<double>(name), vb = b.read_dataset<double>(name);
+    REQUIRE(va.size() == vb.size());
+    CHECK(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)) == 0);
+    ++compared;
+  }
+  CHECK(compared >= 15);
+  const Json sa = read_json(dir / "long" / "whole" / "summary.json"), sb = read_json(run / "summary.json");
+  for (const char* key : {"simulated_time_s", "steps", "bed_height_m", "mixing_entropy_final", "t95_s", "status"})
+    CHECK(sa[key] == sb[key]);
+}
+
 TEST_CASE("mixing: the offline analysis equals the online series exactly, on any grid, with CSV") {
   const fs::path dir = scratch("mixing_offline");
   const fs::path case_file = tiny_case(dir, 0.04);

@@ -1,5 +1,8 @@
 // `fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N]`
-// `fluidbed run --resume DIR [--threads N]`                                    (DESIGN.md §4)
+// `fluidbed run --resume DIR [--threads N] [--set /time/end=T]`               (DESIGN.md §4)
+#include <cmath>
+#include <cstdlib>
+
 #include "args.hpp"
 #include "commands.hpp"
 #include "common/errors.hpp"
@@ -14,7 +17,7 @@ int cmd_run(const Tokens& tokens) {
                      0,
                      1,
                      "fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N] | "
-                     "fluidbed run --resume DIR [--threads N]"};
+                     "fluidbed run --resume DIR [--threads N] [--set /time/end=T]"};
   const Args args(spec, tokens);
   std::optional<int> threads;
   if (args.has("--threads")) {
@@ -26,10 +29,24 @@ int cmd_run(const Tokens& tokens) {
   command_line.insert(command_line.end(), tokens.begin(), tokens.end());
 
   if (args.has("--resume")) {
-    if (!args.positional().empty() || args.has("--out") || args.has("--set"))
-      throw InputError("fluidbed run --resume: takes only the results folder (and --threads); the case, overrides and "
-                       "folder are those of the run; usage: " + spec.usage);
-    run::resume_run(*args.value("--resume"), threads, command_line);
+    if (!args.positional().empty() || args.has("--out"))
+      throw InputError("fluidbed run --resume: takes only the results folder (and --threads, --set /time/end=T); the "
+                       "case, overrides and folder are those of the run; usage: " + spec.usage);
+    // The one override a resumed run takes: a later end time, to run a run on.
+    std::optional<double> new_end;
+    for (const std::string& set : args.values("--set")) {
+      const std::string key = "/time/end=";
+      if (set.rfind(key, 0) != 0 || new_end)
+        throw InputError("fluidbed run --resume: --set " + set + ": a resumed run takes one override, /time/end=T (a "
+                         "later end time); the rest of its case is fixed");
+      const std::string value = set.substr(key.size());
+      char* stop = nullptr;
+      const double t = std::strtod(value.c_str(), &stop);
+      if (value.empty() || *stop != '\0' || !std::isfinite(t))
+        throw InputError("fluidbed run --resume: --set " + set + ": expected a number of seconds");
+      new_end = t;
+    }
+    run::resume_run(*args.value("--resume"), threads, command_line, {}, {}, new_end);
     return 0;
   }
   if (args.positional().size() != 1) throw InputError("fluidbed run: expected a case file; usage: " + spec.usage);
