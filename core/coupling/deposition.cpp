@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <numbers>
 #include <type_traits>
@@ -329,6 +330,7 @@ Deposition::Deposition(const fluid::Grid& grid, const Shape& shape, const Deposi
 
 ParticleStencil Deposition::stencil(const ParticleStore& store, std::size_t p) const {
   ParticleStencil st;
+  if (above_top(store, p)) return st;
   const Vec3 x = store.position[p];
   const bool rod = config_.scheme == VoidFractionScheme::satellite;
   for (const auto& [o, w] : points_) {
@@ -382,6 +384,7 @@ void Deposition::scatter(const ParticleStore& store, std::span<const Vec3> lift)
         const std::size_t p = bucket_items_[item];
         Block& b = blocks_[p];
         kernel.block(store, p, b);
+        if (above_top(store, p)) std::fill(std::begin(b.w), std::end(b.w), 0.0);
         const double beta = drag ? store.drag_beta[p] : 0.0;
         const Vec3 v = store.velocity[p];
         Vec3 fl;
@@ -431,6 +434,7 @@ void Deposition::gather_fast(const ParticleStore& store, std::span<const Vec3> v
   for (std::size_t p = 0; p < store.size(); ++p) {
     Block b;
     kernel.block(store, p, b);
+    if (above_top(store, p)) std::fill(std::begin(b.w), std::end(b.w), 0.0);
     gather_blocks({&b, 1}, values, {&out[p], 1});
   }
 }
@@ -540,20 +544,22 @@ DepositionStats Deposition::deposit(const ParticleStore& store, fluid::Exchange&
   DepositionStats stats;
   // Finite positions (a NaN would be folded silently), and centres outside the domain.
   {
-    std::size_t bad = n, outside = 0;
+    std::size_t bad = n, outside = 0, above = 0;
     const Vec3 L = grid_.size();
-#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : outside)
+#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : outside, above)
     for (std::size_t p = 0; p < n; ++p) {
       const Vec3 x = store.position[p];
       if (!isfinite(x))
         bad = std::min(bad, p);
       else if (x.x < 0.0 || x.x > L.x || x.y < 0.0 || x.y > L.y || x.z < 0.0 || x.z > L.z)
         ++outside;
+      if (x.z > L.z) ++above;
     }
     if (bad < n)
       throw RunError("void fraction deposition: particle id " + std::to_string(store.id[bad]) +
                      " has a non-finite position; the DEM state is broken");
     stats.centres_outside = outside;
+    stats.above_top = above;
   }
 
   blocks_valid_ = fast_;
@@ -608,7 +614,7 @@ DepositionStats Deposition::deposit(const ParticleStore& store, fluid::Exchange&
     stats.clipped_cells += l_count[k];
     stats.min_raw_fluid_fraction = std::min(stats.min_raw_fluid_fraction, l_min[k]);
   }
-  stats.particle_volume = double(n) * Vp;
+  stats.particle_volume = double(n - stats.above_top) * Vp;
   total_clipped_ += stats.clipped_volume;
   return stats;
 }

@@ -58,6 +58,7 @@ struct DepositionStats {
   int clipped_cells = 0;
   double min_raw_fluid_fraction = 1.0;  //!< smallest eps before clipping
   std::size_t centres_outside = 0;      //!< particles whose centre is outside the domain (folded)
+  std::size_t above_top = 0;            //!< of those, above the outlet: not deposited at all
 };
 
 class Deposition {
@@ -98,8 +99,17 @@ class Deposition {
     double w[8];
   };
 
-  //! The stencil of particle p, by the general per-point algorithm (tests, diagnostics).
+  //! The stencil of particle p, by the general per-point algorithm (tests, diagnostics); empty
+  //! for a particle above the top.
   ParticleStencil stencil(const ParticleStore& store, std::size_t p) const;
+
+  //! Whether the centre of particle p is above the column's top (the gas outlet). Such a particle
+  //! has left the column: it puts no volume, drag or lift into the cells and feels no gas (the
+  //! closure stage gives it no force). Folding it into the top cells instead would fill them, and
+  //! the gas squeezed through them would carry it, and the next ones, further out.
+  bool above_top(const ParticleStore& store, std::size_t p) const noexcept {
+    return store.position[p].z > grid_.size().z;
+  }
 
   //! Points of the particle's volume split: offsets from the centre in the particle frame and
   //! weights (sum 1). Spheres: 3-D offsets; rods: offsets along the axis in .z.

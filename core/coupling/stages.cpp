@@ -503,6 +503,13 @@ class ClosureStage : public run::CouplingStage {
     const Totals t = ordered_sum<Totals>(n, [&](std::size_t i) {
       Totals local;
       Vec3 f;
+      if (p.deposition.above_top(s, i)) {  // left through the outlet: no gas acts on it
+        s.drag_beta[i] = 0.0;
+        s.hydro_torque[i] = {};
+        s.hydro_force[i] = {};
+        if (lift) p.lift_by_rank[p.ranks.rank(s.id[i])] = {};
+        return local;
+      }
       if (lift) {
         f = p.lift_new[i];
         p.lift_by_rank[p.ranks.rank(s.id[i])] = f;

@@ -12,6 +12,7 @@
 #include "coupling/deposition.hpp"
 #include "coupling/stages.hpp"
 #include "io/hdf5.hpp"
+#include "io/state_file.hpp"
 #include "registry/registry.hpp"
 
 using namespace fluidbed;
@@ -172,6 +173,37 @@ TEST_CASE("pipeline: a coupled run writes the fluid, the coupling series and the
   double solid = 0.0;
   for (std::size_t c = 0; c < 480; ++c) solid += (1.0 - eps[480 + c]) * (0.015 * 0.015 * 0.015);
   CHECK(solid == Approx(243 * std::numbers::pi / 6.0 * std::pow(5.3e-3, 3)).epsilon(1e-10));  // no clipping here
+}
+
+TEST_CASE("pipeline: a particle above the column top feels no gas and puts nothing into the cells") {
+  // The small bed at 2 U_mf plus one sphere 10 mm above the outlet moving up at 1 m/s. Above the
+  // top it has left the column: it must fly ballistically, z = z0 + v0 t - g t^2 / 2 (velocity
+  // Verlet is exact for a constant force; tolerance 1e-12 m), and the top cells keep eps = 1.
+  // (Folded into the top cells, it filled them and the gas squeezed through them carried it on.)
+  log::init("warn");
+  const fs::path dir = scratch("above_top");
+  const fs::path case_file = small_bed_case(dir, 243, 0.02);
+  ParticleStore bed = io::read_particle_state(dir / "bed.h5").particles;
+  resize(bed, 244);
+  bed.id[243] = 243;
+  bed.colour[243] = 0;
+  bed.position[243] = {0.03, 0.03, 0.46};
+  bed.velocity[243] = {0.0, 0.0, 1.0};
+  bed.omega[243] = {};
+  io::write_particle_state(dir / "bed.h5", bed, {{"made_by", "tests/coupled"}});
+  const Json s = run_coupled(case_file, dir / "out", {"/particles/count=244"});
+  REQUIRE(s["status"] == "finished");
+  h5::File f = h5::File::open(dir / "out" / "results.h5");
+  const auto times = f.read_dataset<double>("particles/time");
+  const auto x = f.open_dataset("particles/position").read_rows<double>(times.size() - 1, 1);  // sorted by id
+  const double t = times.back(), g = 9.81;
+  CHECK(t == Approx(0.02));
+  CHECK(x[3 * 243 + 0] == 0.03);
+  CHECK(x[3 * 243 + 1] == 0.03);
+  CHECK(std::abs(x[3 * 243 + 2] - (0.46 + 1.0 * t - 0.5 * g * t * t)) < 1e-12);
+  const auto eps = f.read_dataset<double>("fluid/fluid_fraction");  // 2 snapshots x 30 x 4 x 4
+  for (std::size_t c = 480 + 29 * 16; c < 960; ++c) CHECK(eps[c] == 1.0);
+  CHECK(s["particles_outside"] == 1);
 }
 
 TEST_CASE("pipeline: bad verification and hydrodynamics blocks are one-line input errors") {

@@ -190,6 +190,32 @@ TEST_CASE("Cells smaller than a particle use the per-point path, which conserves
   }
 }
 
+TEST_CASE("A particle above the top deposits nothing, on the fast and the per-point path", "[coupling][deposition]") {
+  // Above the outlet the particle has left the column (Deposition::above_top): no volume, K or S.
+  const Grid small({8, 8, 8}, {0.02, 0.02, 0.02});  // cells smaller than the sphere: per-point path
+  for (const Grid& grid : {kColumn, small}) {
+    ParticleStore s = make_store(kSphere, 1442.0, 2);
+    enable_hydrodynamics(s);
+    const double top = grid.size().z;
+    s.position[0] = {0.01, 0.01, 0.5 * top};
+    s.position[1] = {0.01, 0.01, top + 1e-3};  // half of it below the top, its centre above
+    s.drag_beta[0] = s.drag_beta[1] = 1e-4;
+    Deposition d(grid, kSphere, config(VoidFractionScheme::divided));
+    fluid::Exchange ex;
+    const auto stats = d.deposit(s, ex);
+    CHECK(stats.above_top == 1);
+    CHECK(d.stencil(s, 1).cells.empty());
+    double solid = 0.0, K = 0.0;
+    for (std::size_t c = 0; c < grid.cells(); ++c) solid += (1.0 - ex.eps[c]) * grid.cell_volume(), K += ex.K[c];
+    CHECK(solid + stats.clipped_volume == Approx(s.volume).epsilon(1e-12));  // the inside particle only
+    CHECK(K * grid.cell_volume() == Approx(1e-4).epsilon(1e-12));
+    std::vector<Vec3> field(grid.cells(), Vec3{1.0, 2.0, 3.0}), at(2);
+    d.gather_deposited(s, field, at);
+    CHECK(at[1] == Vec3{});
+    CHECK(norm(at[0] - Vec3{1.0, 2.0, 3.0}) <= 1e-14);
+  }
+}
+
 TEST_CASE("A corner particle folds entirely into the corner cell", "[coupling][deposition]") {
   ParticleStore s = make_store(kSphere, 1442.0, 1);
   s.position[0] = {0.0, 0.0, 0.0};
