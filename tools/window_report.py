@@ -6,7 +6,9 @@ closures), from the series of results.h5 (docs/outputs.md).
   tools/window_report.py RUN [--from T0] [--to T1] [--windows W]
 
 --from/--to bound the window (default: the last half of what the run simulated); --windows W
-also splits it into W equal sub-windows, to see whether the mean has settled. The bed weight
+also splits it into W equal sub-windows, to see whether the mean has settled. Last line: the
+particles' momentum change over the window, the part of mean(Δp) − M g/A that slugs crossing the
+window's ends account for. The bed weight
 M g / A comes from summary.json. Pressure drop: the series `pressure_drop` (p' plenum minus
 outlet, DESIGN.md §5), sampled every series interval; summary.json's mean_pressure_drop_pa
 averages every fluid step of the last half instead, so the two differ slightly.
@@ -32,6 +34,8 @@ def main():
 
     with open(os.path.join(a.run, "summary.json")) as f:
         summary = json.load(f)
+    with open(os.path.join(a.run, "case.json")) as f:
+        case = json.load(f)
     with h5py.File(os.path.join(a.run, "results.h5"), "r") as f:
         s = {k: f["series"][k][()] for k in f["series"].keys()}
     t = s["time"]
@@ -65,7 +69,22 @@ def main():
         split = " | ".join("%.0f s" % spent[k] for k in stages)
         print("| %.2f–%.2f | %.1f | %s | %.3f | %d | %.2f | %.1f %% | %s |" % (
             lo, hi, dp, rel, float(np.mean(s["bed_height"][m])), int(s["particles_outside"][i1]), rate, 100 * ratio, split))
-
+    # Momentum balance of the particles over the window: mean(Δp) A - M g = [P_z(t1) - P_z(t0)] / T
+    # + wall and floor forces (the gas momentum is negligible). The first term, from the particle
+    # snapshots at the window ends, says how far a window's mean may differ from M g / A even
+    # with nothing wrong: slugs carry momentum across the ends.
+    mass = summary.get("total_particle_mass_kg")
+    size = case.get("domain", {}).get("size")
+    with h5py.File(os.path.join(a.run, "results.h5"), "r") as f:
+        if mass and size and weight and "particles" in f and "velocity" in f["particles"]:
+            ts = f["particles/time"][()]
+            k0, k1 = int(np.argmin(abs(ts - t0))), int(np.argmin(abs(ts - t1)))
+            if k1 > k0:
+                m = mass / f["particles/velocity"].shape[1]
+                pz = [m * float(np.sum(f["particles/velocity"][k, :, 2])) for k in (k0, k1)]
+                term = (pz[1] - pz[0]) / (ts[k1] - ts[k0]) / (size[0] * size[1])
+                print("particle momentum over %.2f–%.2f s: P_z %.3f -> %.3f kg m/s, (ΔP_z / T) / A = %+.1f Pa (%+.2f %% of M g/A)"
+                      % (ts[k0], ts[k1], pz[0], pz[1], term, 100 * term / weight))
 
 if __name__ == "__main__":
     main()
