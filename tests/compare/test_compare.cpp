@@ -23,6 +23,7 @@
 #include "common/errors.hpp"
 #include "common/files.hpp"
 #include "io/hdf5.hpp"
+#include "../same_results.hpp"
 #include "io/results.hpp"
 #include "sweep/sweep.hpp"
 
@@ -408,10 +409,7 @@ TEST_CASE("compare: a sweep with a later /time/end runs its finished runs on, bi
   // The same run without a stop at 0.02 s (a multiple of the checkpoint interval, 0.01 s).
   const Result ref = run_fluidbed({"run", "tiny.json", "--out", "ref", "--set", "/time/end=0.04", "--threads", "1"}, dir);
   REQUIRE(ref.rc == 0);
-  const h5::File a = h5::File::open(run / "results.h5"), b = h5::File::open(dir / "ref" / "results.h5");
-  for (const char* name : {"series/time", "series/mixing_entropy", "series/kinetic_energy", "series/bed_height",
-                           "particles/time", "particles/position", "particles/velocity"})
-    CHECK(a.read_dataset<double>(name) == b.read_dataset<double>(name));
+  CHECK(fluidbed::test::check_same_results(run / "results.h5", dir / "ref" / "results.h5").size() >= 15);
 }
 
 TEST_CASE("compare: a folder of another case is refused, a run stopped before its first checkpoint starts again") {

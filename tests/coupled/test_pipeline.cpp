@@ -8,6 +8,7 @@
 #include "case/case.hpp"
 #include "common/errors.hpp"
 #include "common/log.hpp"
+#include "../same_results.hpp"
 #include "coupled_cases.hpp"
 #include "coupling/deposition.hpp"
 #include "coupling/stages.hpp"
@@ -60,13 +61,6 @@ run::StageFactory coupling_with_crash(std::int64_t at) {
     stages.push_back(std::make_unique<Crash>(at));
     return stages;
   };
-}
-
-void collect_datasets(const h5::Group& g, const std::string& prefix, std::vector<std::string>& out) {
-  for (const auto& name : g.children()) {
-    if (g.has_group(name)) collect_datasets(g.open_group(name), prefix + name + "/", out);
-    else out.push_back(prefix + name);
-  }
 }
 
 }  // namespace
@@ -231,19 +225,8 @@ TEST_CASE("pipeline: a coupled run that crashes after a checkpoint resumes to th
   const run::RunResult r = run::resume_run(dir / "crashed", std::nullopt, {"test"}, false, coupling_with_crash(-1));
   REQUIRE(r.summary["status"] == "finished");
 
-  h5::File a = h5::File::open(dir / "whole" / "results.h5"), b = h5::File::open(dir / "crashed" / "results.h5");
-  std::vector<std::string> na, nb;
-  collect_datasets(a, "", na);
-  collect_datasets(b, "", nb);
-  REQUIRE(na == nb);
+  const auto na = check_same_results(dir / "whole" / "results.h5", dir / "crashed" / "results.h5");
   CHECK(std::find(na.begin(), na.end(), "fluid/pressure") != na.end());
-  for (const auto& name : na) {
-    if (name.rfind("series/wall_time_", 0) == 0) continue;
-    INFO(name);
-    const auto va = a.read_dataset<double>(name), vb = b.read_dataset<double>(name);
-    REQUIRE(va.size() == vb.size());
-    CHECK(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)) == 0);
-  }
   const Json sa = Json::parse(read_text_file(dir / "whole" / "summary.json"));
   for (const char* key : {"mean_pressure_drop_pa", "closure_validity", "hydrodynamic_totals_n", "clipped_volume_total_m3",
                           "pcg_iterations_max", "drag_leak_n"}) {

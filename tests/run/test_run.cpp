@@ -21,10 +21,13 @@
 #include "io/results.hpp"
 #include "io/state_file.hpp"
 #include "../io/scratch.hpp"
+#include "../same_results.hpp"
 #include "tiny_case.hpp"
 
 using namespace fluidbed;
 using fluidbed::test::scratch;
+using fluidbed::test::check_same_results;
+using fluidbed::test::collect_datasets;
 using fluidbed::test::tiny_case;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -107,32 +110,6 @@ bool has_tmp(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.path().extension() == ".tmp") return true;
   return false;
-}
-
-void collect_datasets(const h5::Group& g, const std::string& prefix, std::vector<std::string>& out) {
-  for (const auto& name : g.children()) {
-    if (g.has_group(name)) collect_datasets(g.open_group(name), prefix + name + "/", out);
-    else out.push_back(prefix + name);
-  }
-}
-
-//! Every dataset of two results.h5 files identical, bit for bit, except the wall-time series.
-void check_same_results(const fs::path& file_a, const fs::path& file_b) {
-  h5::File a = h5::File::open(file_a), b = h5::File::open(file_b);
-  std::vector<std::string> na, nb;
-  collect_datasets(a, "", na);
-  collect_datasets(b, "", nb);
-  REQUIRE(na == nb);
-  int compared = 0;
-  for (const auto& name : na) {
-    if (name.rfind("series/wall_time_", 0) == 0) continue;
-    INFO(name);
-    const auto va = a.read_dataset<double>(name), vb = b.read_dataset<double>(name);
-    REQUIRE(va.size() == vb.size());
-    CHECK(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)) == 0);
-    ++compared;
-  }
-  CHECK(compared >= 15);
 }
 
 bool python_h5py_available() {
@@ -264,7 +241,7 @@ TEST_CASE("run: resume after kill -9 at a random moment is bit-identical to an u
   CHECK_FALSE(has_tmp(dir / "killed"));
 
   // Every dataset of results.h5 identical, bit for bit, except the wall-time series.
-  check_same_results(dir / "whole" / "results.h5", dir / "killed" / "results.h5");
+  CHECK(check_same_results(dir / "whole" / "results.h5", dir / "killed" / "results.h5").size() >= 15);
   const Json sa = read_json(dir / "whole" / "summary.json"), sb = read_json(dir / "killed" / "summary.json");
   for (const char* key : {"simulated_time_s", "steps", "bed_height_m", "mixing_entropy_final", "lacey_index_final", "t95_s",
                           "kinetic_energy_j", "contacts_per_particle", "particles_outside", "snapshots", "status"})
@@ -300,7 +277,7 @@ TEST_CASE("run: a finished run runs on to a later end (--resume --set /time/end)
   CHECK(manifest["resumes"][0]["from_time_s"].get<double>() == Approx(0.04));  // the checkpoint at the old end
 
   // 0.04 s is a multiple of the checkpoint interval (0.02 s): the same steps as the long run.
-  check_same_results(dir / "long" / "whole" / "results.h5", run / "results.h5");
+  CHECK(check_same_results(dir / "long" / "whole" / "results.h5", run / "results.h5").size() >= 15);
   const Json sa = read_json(dir / "long" / "whole" / "summary.json"), sb = read_json(run / "summary.json");
   for (const char* key : {"simulated_time_s", "steps", "bed_height_m", "mixing_entropy_final", "t95_s", "status"})
     CHECK(sa[key] == sb[key]);

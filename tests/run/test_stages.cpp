@@ -12,6 +12,7 @@
 #include "common/log.hpp"
 #include "io/hdf5.hpp"
 #include "run/driver.hpp"
+#include "../same_results.hpp"
 #include "tiny_case.hpp"
 
 using namespace fluidbed;
@@ -106,13 +107,6 @@ run::RunOptions options(const fs::path& case_file, const fs::path& out, run::Sta
   return o;
 }
 
-void collect_datasets(const h5::Group& g, const std::string& prefix, std::vector<std::string>& out) {
-  for (const auto& name : g.children()) {
-    if (g.has_group(name)) collect_datasets(g.open_group(name), prefix + name + "/", out);
-    else out.push_back(prefix + name);
-  }
-}
-
 }  // namespace
 
 TEST_CASE("stages: a coupling stage runs once per coupling step, with its series, fluid snapshots and summary") {
@@ -158,18 +152,7 @@ TEST_CASE("stages: a crash after a checkpoint, then --resume, gives the uninterr
   CHECK(r.summary["status"] == "finished");
   CHECK(r.summary["updraft_calls"] == 400);
 
-  h5::File a = h5::File::open(dir / "whole" / "results.h5"), b = h5::File::open(dir / "crashed" / "results.h5");
-  std::vector<std::string> na, nb;
-  collect_datasets(a, "", na);
-  collect_datasets(b, "", nb);
-  REQUIRE(na == nb);
-  for (const auto& name : na) {
-    if (name.rfind("series/wall_time_", 0) == 0) continue;
-    INFO(name);
-    const auto va = a.read_dataset<double>(name), vb = b.read_dataset<double>(name);
-    REQUIRE(va.size() == vb.size());
-    CHECK(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)) == 0);
-  }
+  fluidbed::test::check_same_results(dir / "whole" / "results.h5", dir / "crashed" / "results.h5");
 }
 
 TEST_CASE("stages: with coupling stages every interval must be a whole number of fluid steps") {
