@@ -536,7 +536,8 @@ class Simulation {
     }
     s["stage_wall_time_s"] = stages().to_json();
     const double session_wall = seconds_since(session_start_);
-    const double session_sim = t - start_step_ * schedule_.dt;
+    // From the step count: t - start time leaves a round-off residue (1e-15 s) right after a resume.
+    const double session_sim = static_cast<double>(engine_.step_count() - start_step_) * schedule_.dt;
     s["simulated_seconds_per_wall_hour"] = session_wall > 0.0 ? 3600.0 * session_sim / session_wall : 0.0;
     s["snapshots"] = out_.particle_times().size();
     s["resumes"] = resumes_;
@@ -608,6 +609,23 @@ nlohmann::json mixing_info(const Case& c) {
           {"mixing_box_size", {m.grid.size.x, m.grid.size.y, m.grid.size.z}}};
 }
 
+// At the end of a run, one warning per closure that was evaluated outside its fitted range: the
+// counts are in summary.json, but a user who reads only the log should not miss that a fit was
+// extrapolated (the AR-4 MP runs of the paper's bed are mostly outside the MP fits' range).
+void warn_outside_validity(const nlohmann::json& summary) {
+  if (!summary.contains("closure_validity")) return;
+  for (const auto& [family, m] : summary["closure_validity"].items()) {
+    const auto outside = m.value("outside_validity", std::uint64_t{0});
+    if (outside == 0) continue;
+    const auto evaluated = m.value("evaluated", std::uint64_t{0});
+    char pct[32];
+    std::snprintf(pct, sizeof pct, "%.1f", 100.0 * m.value("outside_fraction", 0.0));
+    spdlog::warn("closure validity: {} {}: {} % of {} evaluations outside its fitted range (summary.json "
+                 "/closure_validity/{})",
+                 family, m.value("model", std::string("?")), pct, evaluated, family);
+  }
+}
+
 bool stderr_is_terminal(std::optional<bool> requested) { return requested.value_or(::isatty(2) == 1); }
 
 // Logs into the folder's run.log for the lifetime of the object.
@@ -660,6 +678,7 @@ RunResult run_case(const RunOptions& options) {
   RunResult result{dir, sim.run()};
   spdlog::info("finished: {} s simulated in {} s wall; results in {}", g(result.summary["simulated_time_s"].get<double>()),
                g(result.summary["wall_time_s"].get<double>()), dir.string());
+  warn_outside_validity(result.summary);
   return result;
 }
 
@@ -748,6 +767,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
   spdlog::info("finished: {} s simulated; results in {}", g(result.summary["simulated_time_s"].get<double>()), dir.string());
+  warn_outside_validity(result.summary);
   return result;
 }
 

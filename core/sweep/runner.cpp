@@ -433,6 +433,7 @@ std::vector<PlanLine> dry_run(const Sweep& sweep, const fs::path& out) {
 std::string duration_text(double s) {
   char buf[64];
   if (!std::isfinite(s) || s < 0) return "?";
+  if (s >= 3.6e8) return "more than 100000 h";  // a rate near zero; the int casts below would overflow
   if (s < 60)
     std::snprintf(buf, sizeof buf, "%.1f s", s);
   else if (s < 3600)

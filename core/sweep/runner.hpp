@@ -51,7 +51,8 @@ std::vector<std::string> case_differences(const std::filesystem::path& dir, cons
 //! use (sched_getaffinity).
 int threads_per_run(int jobs, std::optional<int> requested);
 
-//! A wall time for people: "12.3 s", "4 min 05 s", "2 h 07 min"; "?" if not finite or negative.
+//! A wall time for people: "12.3 s", "4 min 05 s", "2 h 07 min"; "?" if not finite or negative,
+//! "more than 100000 h" beyond.
 std::string duration_text(double seconds);
 int available_cores();
 

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -25,6 +26,7 @@
 #include "io/hdf5.hpp"
 #include "../same_results.hpp"
 #include "io/results.hpp"
+#include "sweep/runner.hpp"
 #include "sweep/sweep.hpp"
 
 extern char** environ;
@@ -551,4 +553,15 @@ TEST_CASE("plots: compare makes its figures and the scripts read a results folde
   const Result bad = shell("/usr/bin/python3 " + quote(kPlots + "/plot_run.py") + " nowhere", dir);
   CHECK(bad.rc == 1);
   CHECK_THAT(bad.err, Catch::Contains("error: nowhere: not a readable fluidbed results folder"));
+}
+
+TEST_CASE("compare: durations print in s, min and h, and a rate near zero gives no overflowed ETA") {
+  CHECK(sweep::duration_text(56.8) == "56.8 s");
+  CHECK(sweep::duration_text(3 * 60 + 7) == "3 min 07 s");
+  CHECK(sweep::duration_text(2 * 3600 + 5 * 60) == "2 h 05 min");
+  // 3600 x 3.5 s / 4e-12 s per hour: the ETA of a run whose first summary after a resume reported
+  // a round-off rate (it printed "-2147483648 h -8 min").
+  CHECK(sweep::duration_text(3600.0 * 3.5 / 4e-12) == "more than 100000 h");
+  CHECK(sweep::duration_text(-1.0) == "?");
+  CHECK(sweep::duration_text(std::numeric_limits<double>::infinity()) == "?");
 }

@@ -169,6 +169,30 @@ TEST_CASE("pipeline: a coupled run writes the fluid, the coupling series and the
   CHECK(solid == Approx(243 * std::numbers::pi / 6.0 * std::pow(5.3e-3, 3)).epsilon(1e-10));  // no clipping here
 }
 
+TEST_CASE("pipeline: a closure evaluated outside its fitted range is named in the run log, with its share") {
+  log::init("warn");
+  const fs::path dir = scratch("validity_log");
+  // The AR-4 multi-particle drag on spheres, allowed explicitly: a fit used off its shape counts
+  // every evaluation as outside its range.
+  const fs::path case_file = small_bed_case(dir, 243, 0.01);
+  const Json s = run_coupled(case_file, dir / "mp",
+                             {"/hydrodynamics/drag={\"model\":\"sanjeevi_padding_mp\",\"params\":{\"allow_any_shape\":true}}"});
+  REQUIRE(s["status"] == "finished");
+  const Json& drag = s["closure_validity"]["drag"];
+  REQUIRE(drag["outside_validity"].get<std::uint64_t>() > 0);
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%.1f", 100.0 * drag["outside_fraction"].get<double>());
+  const std::string line = std::string("warning: closure validity: drag sanjeevi_padding_mp: ") + pct + " % of " +
+                           std::to_string(drag["evaluated"].get<std::uint64_t>()) + " evaluations outside its fitted range";
+  CHECK(read_text_file(dir / "mp" / "run.log").find(line) != std::string::npos);
+
+  // The AR-1 drag in its range all along: no such line.
+  const Json inside = run_coupled(case_file, dir / "hs");
+  REQUIRE(inside["status"] == "finished");
+  for (const auto& [family, m] : inside["closure_validity"].items()) REQUIRE(m["outside_validity"] == 0);
+  CHECK(read_text_file(dir / "hs" / "run.log").find("closure validity") == std::string::npos);
+}
+
 TEST_CASE("pipeline: a particle above the column top feels no gas and puts nothing into the cells") {
   // The small bed at 2 U_mf plus one sphere 10 mm above the outlet moving up at 1 m/s. Above the
   // top it has left the column: it must fly ballistically, z = z0 + v0 t - g t^2 / 2 (velocity
