@@ -175,17 +175,20 @@ def entropy_panels(runs, path, title=None):
 
 
 def entropy_overlay(runs, path, title=None):
-    """Figs. 3 and 9a: every run in one panel, colour = U/U_mf, line style = case."""
+    """Figs. 3 and 9a: every run in one panel, colour = U/U_mf, line style = case; with a single
+    U/U_mf the colour is the case too (the lines are otherwise told apart by style alone)."""
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     cases = _ordered(r.case for r in runs)
     colours = _u_colours(r.u for r in runs)
+    one_velocity = len(colours) <= 1
     for r in sorted(runs, key=lambda r: (cases.index(r.case), r.u is None, r.u)):
         t, s = r.series("mixing_entropy")
         if t is None:
             continue
-        ax.plot(t, s, color=colours.get(r.u), ls=LINE_STYLES[cases.index(r.case) % len(LINE_STYLES)], lw=1.2,
-                label=r.label(with_case=True))
+        k = cases.index(r.case)
+        ax.plot(t, s, color="C%d" % k if one_velocity else colours.get(r.u), ls=LINE_STYLES[k % len(LINE_STYLES)],
+                lw=1.2, label=r.label(with_case=True))
     _entropy_axes(ax, runs, runs[0].threshold if runs else 0.95)
     ax.legend(fontsize=7, loc="lower right", ncol=2 if len(runs) > 6 else 1)
     if title:
