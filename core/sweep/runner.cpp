@@ -323,13 +323,11 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
     if (*outcome.exit_code == 0) {
       const nlohmann::json summary = io::read_summary(run_dir(options.out, plan.name));
       std::string t95 = "t95 not reached";
-      if (summary.is_object() && summary.contains("t95_s") && summary.at("t95_s").is_number())
-      {
+      if (summary.is_object() && summary.contains("t95_s") && summary.at("t95_s").is_number()) {
         char buf[48];  // %.6g: the series times are step counts x dt ("3.5300000000000002")
         std::snprintf(buf, sizeof buf, "t95 = %.6g s", summary.at("t95_s").get<double>());
         t95 = buf;
-      }
-      else if (summary.is_object() && summary.contains("mixing_entropy_final") && summary.at("mixing_entropy_final").is_null())
+      } else if (summary.is_object() && summary.contains("mixing_entropy_final") && summary.at("mixing_entropy_final").is_null())
         t95 = "no mixing analysis";
       spdlog::info("compare: {}: finished in {} ({})", run_label(sweep, r.task.index), duration_text(wall), t95);
       return;
