@@ -3,35 +3,13 @@
 #include <hdf5.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <ctime>
 
 #include "common/build_info.hpp"
+#include "io/git_info.hpp"
 #include "io/sha256.hpp"
 
 namespace fluidbed::io {
-namespace {
-
-// Output of a shell command (stderr discarded), or none if it fails.
-std::optional<std::string> command_output(const std::string& command) {
-  FILE* pipe = ::popen((command + " 2>/dev/null").c_str(), "r");
-  if (!pipe) return std::nullopt;
-  std::string out;
-  std::array<char, 256> buf;
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
-  if (::pclose(pipe) != 0) return std::nullopt;
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-}  // namespace
 
 std::string utc_timestamp() {
   const std::time_t now = std::time(nullptr);
@@ -42,24 +20,12 @@ std::string utc_timestamp() {
   return buf;
 }
 
-std::optional<std::string> git_commit(const std::filesystem::path& dir, bool* dirty) {
-  const std::string git = "git -C " + shell_quote(dir.string());
-  auto commit = command_output(git + " rev-parse HEAD");
-  if (!commit || commit->size() != 40) return std::nullopt;
-  if (dirty) {
-    const auto status = command_output(git + " status --porcelain --untracked-files=no");
-    *dirty = !status || !status->empty();
-  }
-  return commit;
-}
-
 nlohmann::json make_manifest(const ManifestInput& in) {
   nlohmann::json m;
   m["fluidbed_version"] = build_info::version;
-  bool dirty = false;
-  const auto commit = git_commit(build_info::source_dir, &dirty);
-  m["git_commit"] = commit ? nlohmann::json(*commit) : nlohmann::json(nullptr);
-  m["git_dirty"] = commit ? nlohmann::json(dirty) : nlohmann::json(nullptr);
+  // The commit the binary was built from (a copied binary run beside a newer checkout names its own).
+  m["git_commit"] = build_info::git_known ? nlohmann::json(build_info::git_commit) : nlohmann::json(nullptr);
+  m["git_dirty"] = build_info::git_known ? nlohmann::json(build_info::git_dirty) : nlohmann::json(nullptr);
   m["source_dir"] = build_info::source_dir;
   m["compiler"] = build_info::compiler;
   m["build_type"] = build_info::build_type;

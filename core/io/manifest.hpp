@@ -21,15 +21,12 @@ struct ManifestInput {
   nlohmann::json bed = nullptr;                     //!< where the initial state came from (file, hash, provenance)
 };
 
-//! The manifest object. Keys: fluidbed_version, git_commit (null if the source tree is not a git
-//! checkout), git_dirty, compiler, build_type, arch, hdf5_version, plugins [{file, sha256}], threads,
+//! The manifest object. Keys: fluidbed_version, git_commit (of the source tree when the binary was
+//! built; null if it was not a git checkout), git_dirty, compiler, build_type, arch, hdf5_version, plugins [{file, sha256}], threads,
 //! seed, host, start_time (UTC, ISO 8601), command_line, case_file, overrides, bed, resumes [].
 nlohmann::json make_manifest(const ManifestInput& input);
 
 //! Now as "YYYY-MM-DDTHH:MM:SSZ".
 std::string utc_timestamp();
-
-//! `git rev-parse HEAD` of the tree at `dir`, or none; `dirty` tells whether tracked files differ.
-std::optional<std::string> git_commit(const std::filesystem::path& dir, bool* dirty = nullptr);
 
 }  // namespace fluidbed::io
