@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +21,9 @@ struct ManifestInput {
 };
 
 //! The manifest object. Keys: fluidbed_version, git_commit (of the source tree when the binary was
-//! built; null if it was not a git checkout), git_dirty, compiler, build_type, arch, hdf5_version, plugins [{file, sha256}], threads,
-//! seed, host, start_time (UTC, ISO 8601), command_line, case_file, overrides, bed, resumes [].
+//! built; null if it was not a git checkout), git_dirty, compiler, build_type, arch, hdf5_version,
+//! plugins [{file, sha256}], threads, seed, host, start_time (UTC, ISO 8601), command_line,
+//! case_file, overrides, bed, resumes [].
 nlohmann::json make_manifest(const ManifestInput& input);
 
 //! Now as "YYYY-MM-DDTHH:MM:SSZ".
