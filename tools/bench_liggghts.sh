@@ -1,21 +1,19 @@
 #!/usr/bin/env bash
-# Side by side: the LIGGGHTS anchor (../shared/bench/liggghts, reference/perf-liggghts.md) and
+# Side by side: the LIGGGHTS anchor (tools/bench/liggghts/, docs/liggghts-reference.md) and
 # `fluidbed bench dem` on the same bed problem, interleaved run by run so that both see the same
 # machine load. Prints a Markdown table of medians and the LIGGGHTS / fluidbed ratio.
 # Usage: tools/bench_liggghts.sh [BUILD_DIR]     (default build/)
 #   env: REPS (3)  NSTEPS (10000)  NPS ("1 2": MPI ranks for LIGGGHTS = OpenMP threads for fluidbed)
 #        CASES ("dense agitated")  WORK_DIR (LIGGGHTS inputs and logs; default ./liggghts-bench, gitignored)
-#        SHARED (the shared folder; default ../shared next to the repository)
 # Needs liggghts and mpirun (tools/setup.sh --with-bench). LIGGGHTS settles its bed once
-# (80,000 steps, as run_bench.sh does); fluidbed settles and caches its own once.
+# (80,000 steps, as tools/bench/liggghts/run_bench.sh does); fluidbed settles and caches its own once.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${1:-build}
 FLUIDBED="$BUILD/fluidbed"
-SHARED=${SHARED:-$ROOT/../shared}
-ANCHOR="$SHARED/bench/liggghts"
+ANCHOR="$ROOT/tools/bench/liggghts"
 [ -x "$FLUIDBED" ] || { echo "bench_liggghts: $FLUIDBED not found; build first" >&2; exit 2; }
-[ -f "$ANCHOR/in.bench" ] || { echo "bench_liggghts: $ANCHOR/in.bench not found; set SHARED" >&2; exit 2; }
+[ -f "$ANCHOR/in.bench" ] || { echo "bench_liggghts: $ANCHOR/in.bench not found (a complete checkout has it)" >&2; exit 2; }
 command -v liggghts >/dev/null && command -v mpirun >/dev/null || {
   echo "bench_liggghts: liggghts and mpirun are needed (tools/setup.sh --with-bench)" >&2; exit 2; }
 REPS=${REPS:-3}; NSTEPS=${NSTEPS:-10000}; NPS=${NPS:-"1 2"}; CASES=${CASES:-"dense agitated"}

@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # LIGGGHTS and fluidbed on one and the same dense sphere bed, interleaved (no settling of either code):
 # the bed file (default: fluidbed bench dem's cached sphere bed) is written as a LIGGGHTS data file
-# (positions; LIGGGHTS' histories start at zero) and timed with the anchor's in.params / in.model;
+# (positions; LIGGGHTS' histories start at zero) and timed with tools/bench/liggghts/in.samebed
+# (the anchor's in.params / in.model);
 # fluidbed runs `bench dem --state dense` on its cached bed (the same file by default).
 # Usage: tools/bench_liggghts_same_bed.sh [BUILD_DIR]     (default build/)
 #   env: BED (a sphere particle-state file)  REPS (3)  NSTEPS (1000)  NPS ("1 2")  STATE (dense | agitated:
 #        0.95 m g upward and velocities redrawn from N(0, 0.3 m/s) every 100 steps, the redraw untimed,
 #        as in.bench of the anchor)
-#        WORK_DIR (default ./liggghts-bench, gitignored)  SHARED (default ../shared)
+#        WORK_DIR (default ./liggghts-bench, gitignored)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${1:-build}
 FLUIDBED=$(cd "$BUILD" && pwd)/fluidbed
-SHARED=${SHARED:-$ROOT/../shared}
+ANCHOR="$ROOT/tools/bench/liggghts"
 [ -x "$FLUIDBED" ] || { echo "bench_liggghts_same_bed: $FLUIDBED not found; build first" >&2; exit 2; }
 command -v liggghts >/dev/null && command -v mpirun >/dev/null || {
   echo "bench_liggghts_same_bed: liggghts and mpirun are needed (tools/setup.sh --with-bench)" >&2; exit 2; }
@@ -23,7 +24,7 @@ WORK_DIR=${WORK_DIR:-$PWD/liggghts-bench}
 CACHE=${XDG_CACHE_HOME:-$HOME/.cache}/fluidbed
 BED=${BED:-$(ls -t "$CACHE"/bench-dem-sphere-*.h5 | head -1)}
 mkdir -p "$WORK_DIR/out"
-cp "$SHARED"/bench/liggghts/in.params "$SHARED"/bench/liggghts/in.model "$WORK_DIR"/
+cp "$ANCHOR"/in.params "$ANCHOR"/in.model "$ANCHOR"/in.samebed "$WORK_DIR"/
 /usr/bin/python3 - "$BED" "$WORK_DIR/bed.data" <<'PY'
 import sys, h5py, numpy as np
 with h5py.File(sys.argv[1], "r") as f:
@@ -36,45 +37,6 @@ with open(sys.argv[2], "w") as o:
     for k, p in enumerate(x):
         o.write("%d 1 %.17g %.17g %.17g %.17g %.17g\n" % (k + 1, d, rho, p[0], p[1], p[2]))
 PY
-cat > "$WORK_DIR/in.samebed" <<'EOF'
-include in.params
-variable nsteps index 1000
-units si
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-processors * * 1
-read_data bed.data
-neighbor ${skin} bin
-neigh_modify delay 0 every 1 check yes
-include in.model
-timestep ${dt}
-thermo_style custom step atoms ke v_vrms c_zmax v_zcm c_ncavg cpu
-thermo_modify lost error norm no
-jump SELF ${state}
-label dense
-thermo ${nsteps}
-run ${nsteps}
-jump SELF done
-label agitated
-variable seg index 100
-variable fup equal 0.95*${m}*9.81
-fix lift all addforce 0.0 0.0 ${fup}
-variable vxa atom 0.3*normal(0.0,1.0,12347)
-variable vya atom 0.3*normal(0.0,1.0,23459)
-variable vza atom 0.3*normal(0.0,1.0,34583)
-thermo ${seg}
-variable nseg equal ${nsteps}/${seg}
-variable iseg loop ${nseg}
-label segloop
-velocity all set v_vxa v_vya v_vza units box
-run ${seg} pre no post no
-next iseg
-jump SELF segloop
-label done
-EOF
 RUNAS=""; [ "$(id -u)" = 0 ] && RUNAS="--allow-run-as-root"
 cd "$WORK_DIR"
 : > out/samebed.txt
