@@ -1,4 +1,4 @@
-// Void fraction and exchange deposition (numerics.md §2, §3, §9). Tolerances are stated with
+// Void fraction and exchange deposition (docs/numerics.md §2, §3, §9). Tolerances are stated with
 // each reference; "round-off" is 1e-12 relative or tighter for sums of a few thousand terms.
 #include <omp.h>
 
@@ -38,7 +38,7 @@ Vec3 random_unit(std::mt19937_64& rng) {
 }
 
 //! Particles at random positions in the lowest `height` of the column, plus the awkward ones of
-//! numerics.md §9: on cell faces, at x = Lx, in corners, touching walls, slightly outside.
+//! docs/numerics.md §9: on cell faces, at x = Lx, in corners, touching walls, slightly outside.
 ParticleStore particles(const Shape& shape, std::size_t random_count, double height, unsigned seed) {
   ParticleStore s = make_store(shape, 1442.0, 0);
   std::mt19937_64 rng(seed);
@@ -90,7 +90,7 @@ TEST_CASE("Divided points are 29 equal parts on the shell centroids 0.6276 R and
   std::sort(radii.begin(), radii.end());
   CHECK(radii[0] == 0.0);
   // 3/4 (rb^4 - ra^4)/(rb^3 - ra^3) with ra, rb from the shells of volume 1/29, 14/29, 14/29
-  // (numerics.md §2 quotes 0.6277 R and 0.9085 R; the formula gives 0.62761 R and 0.90853 R).
+  // (earlier notes quoted 0.6277 R and 0.9085 R; the formula, docs/numerics.md §2, gives 0.62761 R and 0.90853 R).
   CHECK(radii[1] == Approx(0.627607).epsilon(1e-6));
   CHECK(radii[14] == Approx(0.627607).epsilon(1e-6));
   CHECK(radii[15] == Approx(0.908528).epsilon(1e-6));

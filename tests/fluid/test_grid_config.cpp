@@ -18,7 +18,7 @@ TEST_CASE("Grid spacing, lattices and cell index folding", "[fluid][grid]") {
   CHECK(g.faces(2) == 10 * 10 * 71);
   CHECK(g.cell(3, 4, 5) == 3 + 10 * (4 + 10 * 5));
   CHECK(g.zface(3, 4, 5) == g.cell(3, 4, 5));  // same layout below the top face
-  // numerics.md §9: a point on a face belongs to the upper cell, x = Lx to the last cell,
+  // docs/numerics.md §9: a point on a face belongs to the upper cell, x = Lx to the last cell,
   // points outside fold into the adjacent interior cell.
   CHECK(g.cell_index(0, 0.0) == 0);
   CHECK(g.cell_index(0, 0.015) == 1);
