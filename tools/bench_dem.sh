@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# fluidbed's DEM benchmark on the paper's bed (DESIGN.md §4), repeated and summarised.
+# fluidbed's DEM benchmark on the paper's bed (docs/design.md §4), repeated and summarised.
 # Usage: tools/bench_dem.sh [BUILD_DIR]     (default build/)
 #   env: REPS (3)  NSTEPS (10000)  THREADS ("1 2")  SHAPES ("sphere ar4")  STATES ("dense agitated")
 #        OUT (where the JSON lines go; default bench-dem-<date>.jsonl in the current folder)

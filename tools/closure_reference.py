@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Independent reference tables for the hydrodynamic closures of fluidbed.
 
-Written from ../shared/reference/closures.md (sections 0-6, 9, 10) alone, with the Python standard
+Written from docs/closures.md (sections 0-6, 9, 10) alone, with the Python standard
 library (math, fractions, random, json) and NOT from the C++ code: the formulas are evaluated as
 printed (powers with **, the angle with atan2 and then sin, the direction vectors with literal cross
 products, C_D in its 1/Re form, the exact-mean projected area by quadrature), so that an error in
@@ -15,7 +15,7 @@ outputs (beta and force for drag, the voidage factor, force or torque vectors, R
 inputs lie outside the fit's validity range), with the tolerance stored next to the data.
 
 Usage:  tools/closure_reference.py            write every table
-        tools/closure_reference.py --samples  print the documented sample values of closures.md
+        tools/closure_reference.py --samples  print the documented sample values of docs/closures.md
 """
 import datetime
 import json
@@ -33,13 +33,13 @@ OUT_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests"
 # components are compared relative to the norm of the expected vector.
 RTOL = 1e-10
 ATOL = 0.0
-DEGENERATE_TOL = 1e-12  # closures.md §6
+DEGENERATE_TOL = 1e-12  # docs/closures.md §6
 
 AIR = (1.2, 1.568e-5)       # rho_f [kg/m3], mu_f [Pa s] (paper Table 5)
 WATER = (998.2, 1.002e-3)
 
 # ---------------------------------------------------------------------------------------------
-# Shapes (closures.md §0): sphere of diameter D, or spherocylinder of diameter d and total length L.
+# Shapes (docs/closures.md §0): sphere of diameter D, or spherocylinder of diameter d and total length L.
 
 AR4 = {"kind": "spherocylinder", "diameter": 0.003, "length": 0.012}
 AR4_SMALL = {"kind": "spherocylinder", "diameter": 0.001, "length": 0.004}
@@ -53,7 +53,7 @@ def is_sphere(shape):
 
 
 def rod_length(shape):
-    """L_rod = L - d (closures.md §0); zero for a sphere."""
+    """L_rod = L - d (docs/closures.md §0); zero for a sphere."""
     return 0.0 if is_sphere(shape) else shape["length"] - shape["diameter"]
 
 
@@ -78,7 +78,7 @@ def is_ar4(shape):
 
 
 # ---------------------------------------------------------------------------------------------
-# Vectors and the incidence angle (closures.md §0, §6)
+# Vectors and the incidence angle (docs/closures.md §0, §6)
 
 def dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -136,13 +136,13 @@ def torque_direction(u, w):
 
 
 def reynolds(rho, mu, shape, w, eps_f, basis):
-    """closures.md §9: Re = rho_f d_v s |w| / mu_f, s = eps_f (superficial) or 1 (interstitial)."""
+    """docs/closures.md §9: Re = rho_f d_v s |w| / mu_f, s = eps_f (superficial) or 1 (interstitial)."""
     s = eps_f if basis == "superficial" else 1.0
     return rho * d_v(shape) * s * norm(w) / mu, s
 
 
 # ---------------------------------------------------------------------------------------------
-# Hölzer & Sommerfeld (closures.md §1)
+# Hölzer & Sommerfeld (docs/closures.md §1)
 
 def elliptic_e(k):
     """Complete elliptic integral of the second kind E(k) = int_0^{pi/2} sqrt(1 - k^2 sin^2 t) dt,
@@ -181,7 +181,7 @@ def hs_sphericities(shape, sin_theta, cos_theta, lengthwise_area="cosine"):
     a_perp = math.pi * d ** 2 / 4 + d * lr * abs(sin_theta)
     if lengthwise_area == "cosine":
         a_par = math.pi * d ** 2 / 4 + d * lr * abs(cos_theta)
-    else:  # exact mean over viewing directions normal to the slip (closures.md §1 pitfalls)
+    else:  # exact mean over viewing directions normal to the slip (docs/closures.md §1 pitfalls)
         a_par = math.pi * d ** 2 / 4 + d * lr * (2 / math.pi) * elliptic_e(abs(sin_theta))
     return phi, a_e / (surface(shape) / 2 - a_par), a_e / a_perp
 
@@ -199,7 +199,7 @@ def hs_cd(re, phi, phi_par, phi_perp, log="decadic"):
 
 
 # ---------------------------------------------------------------------------------------------
-# Di Felice (closures.md §2)
+# Di Felice (docs/closures.md §2)
 
 def di_felice_chi(re):
     if re == 0:
@@ -212,7 +212,7 @@ def di_felice_factor(re, eps_f):
 
 
 # ---------------------------------------------------------------------------------------------
-# Sanjeevi et al. 2018 and Sanjeevi & Padding 2020 (closures.md §3, §4), Table 2 and Table 4
+# Sanjeevi et al. 2018 and Sanjeevi & Padding 2020 (docs/closures.md §3, §4), Table 2 and Table 4
 
 TABLE2 = {
     "phi0": {"a": 2, "b": 11.3, "c": 0.69, "d": 0.77, "e": 0.42, "f": 4.84, "g": 0,
@@ -260,7 +260,7 @@ SIN45 = COS45 = math.sin(math.pi / 4)
 
 
 def t_p_isol(re):
-    """closures.md §4 decision [D]: T_p,isol(Re) = (Re/16) C_T^Zastawny(Re, 45 deg), default Table 3."""
+    """docs/closures.md §4 decision [D]: T_p,isol(Re) = (Re/16) C_T^Zastawny(Re, 45 deg), default Table 3."""
     return re / 16 * zastawny(re, SIN45, COS45, TABLE3_TORQUE)
 
 
@@ -272,7 +272,7 @@ def t_p_mag(re, es, k):
 
 
 # ---------------------------------------------------------------------------------------------
-# Models, plugin level (closures.md §9, §10). Each returns the expected outputs for one row.
+# Models, plugin level (docs/closures.md §9, §10). Each returns the expected outputs for one row.
 
 def near(x, bound):
     return abs(x - bound) <= 1e-9 * abs(bound)
@@ -522,7 +522,7 @@ def main():
         for phi in (0.0, 30.0, 60.0, 89.0, 90.0):
             r = make_row(AR4, AIR, 100.0, phi, 0.5, {"voidage": "none", "lengthwise_area": lw}, "superficial")
             rows.append(dict(r, expected=drag_isolated("hoelzer_sommerfeld", r)))
-    write_table("drag", "hoelzer_sommerfeld", "closures.md §1 (C_D), §2 (Di Felice voidage, composed), §9", rows,
+    write_table("drag", "hoelzer_sommerfeld", "docs/closures.md §1 (C_D), §2 (Di Felice voidage, composed), §9", rows,
                 "beta = beta_isolated * voidage_factor, the voidage model named by params.voidage evaluated at the "
                 "drag model's Re; force = beta * slip")
 
@@ -535,7 +535,7 @@ def main():
     for r in [make_row(AR2, AIR, 50.0, 40.0, 0.7, {"voidage": "none", "allow_any_shape": True}, "superficial"),
               make_row(AR2, WATER, 5.0, 70.0, 0.9, {"voidage": "di_felice", "allow_any_shape": True}, "superficial")]:
         rows.append(dict(r, expected=drag_isolated("sanjeevi_padding_sp", r)))
-    write_table("drag", "sanjeevi_padding_sp", "closures.md §3 (Sanjeevi et al. 2018, Table 2 a1..a5), §2, §9", rows,
+    write_table("drag", "sanjeevi_padding_sp", "docs/closures.md §3 (Sanjeevi et al. 2018, Table 2 a1..a5), §2, §9", rows,
                 "beta = beta_isolated * voidage_factor as for hoelzer_sommerfeld")
 
     # drag / sanjeevi_padding_mp
@@ -545,7 +545,7 @@ def main():
                     phi_list=[0.0, 30.0, 60.0, 90.0, 120.0], eps_list=(1.0, 0.9, 0.7, 0.5, 0.4), eps_range=(0.4, 1.0))
     r = make_row(AR2, AIR, 50.0, 40.0, 0.7, {"allow_any_shape": True}, "superficial")
     rows.append(dict(r, expected=drag_mp(r)))
-    write_table("drag", "sanjeevi_padding_mp", "closures.md §4 (Eqs. 15-21, Table 2), §9", rows,
+    write_table("drag", "sanjeevi_padding_mp", "docs/closures.md §4 (Eqs. 15-21, Table 2), §9", rows,
                 "beta = 3 pi mu_f d_v Fbar_D,phi s with s = eps_f (superficial) or 1; no voidage model")
 
     # drag / gidaspow
@@ -562,7 +562,7 @@ def main():
     rows.append(make_row(AR4, AIR, 100.0, 0.0, 0.6, {}, "superficial"))
     rows.append(make_row(SPHERE, AIR, 0.0, 0.0, 0.6, {}, "superficial"))
     rows = [dict(r, expected=drag_gidaspow(r)) for r in rows]
-    write_table("drag", "gidaspow", "closures.md §10 (Gidaspow 1994: Ergun / Wen-Yu)", rows,
+    write_table("drag", "gidaspow", "docs/closures.md §10 (Gidaspow 1994: Ergun / Wen-Yu)", rows,
                 "beta = beta_cell V_p / eps_s; Re = eps_f rho_f d_v |w| / mu_f always")
 
     # voidage
@@ -574,7 +574,7 @@ def main():
         for _ in range(60):
             rows.append({"re": 10 ** rng.uniform(-3, 5), "fluid_fraction": rng.uniform(0.3, 1.0), "params": {}})
         rows = [dict(r, expected=voidage_row(name, r)) for r in rows]
-        write_table("voidage", name, "closures.md §2 (Di Felice 1994), §9" if name == "di_felice" else "closures.md §9",
+        write_table("voidage", name, "docs/closures.md §2 (Di Felice 1994), §9" if name == "di_felice" else "docs/closures.md §9",
                     rows, "inputs: Re as the drag model computed it and eps_f; output the factor f")
 
     # lift and torque
@@ -597,13 +597,13 @@ def main():
                             re_list=[0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 1e4], eps_range=eps_range)
             r = make_row(AR2, AIR, 50.0, 40.0, 0.7, {"allow_any_shape": True}, basis({}), frame=random_frame(rng))
             rows.append(dict(r, expected=lift_or_torque(family, model, r)))
-            source = {"zastawny": "closures.md §5 (Zastawny form, Table 3), §6, §9",
-                      "sanjeevi_padding_mp": "closures.md §4 (Eqs. 25-26 lift / 30-33 torque, T_p,isol decision), §6, §9"}
+            source = {"zastawny": "docs/closures.md §5 (Zastawny form, Table 3), §6, §9",
+                      "sanjeevi_padding_mp": "docs/closures.md §4 (Eqs. 25-26 lift / 30-33 torque, T_p,isol decision), §6, §9"}
             write_table(family, model, source[model], rows, "vector output; zero in the degenerate cases of §6")
 
 
 def samples():
-    """The documented sample values of closures.md, recomputed here."""
+    """The documented sample values of docs/closures.md, recomputed here."""
     def sph(theta, area="cosine"):
         return hs_sphericities(AR4, math.sin(theta), math.cos(theta), area)
     print("AR-4: d_v = %.5g m, V = %.6g, A = %.6g, Phi = %.5f" % (d_v(AR4), volume(AR4), surface(AR4), sph(0.0)[0]))

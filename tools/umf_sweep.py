@@ -13,7 +13,7 @@ Usage:
   tools/umf_sweep.py CASE [--fluidbed BIN] [--out DIR] [--u-over-umf 0.9,1.2,...] [--end 0.04]
                      [--ramp 0.01] [--threads 1] [--set /pointer=value ...] [--json FILE]
 
-Example (AR-1, both Reynolds-number bases of closures.md section 9):
+Example (AR-1, both Reynolds-number bases of docs/closures.md section 9):
   tools/umf_sweep.py cases/mema2020/ar1.json --out runs/umf_ar1_superficial
   tools/umf_sweep.py cases/mema2020/ar1.json --out runs/umf_ar1_interstitial \\
       --set /hydrodynamics/drag/params/reynolds=interstitial

@@ -10,7 +10,7 @@ also splits it into W equal sub-windows, to see whether the mean has settled. La
 particles' momentum change over the window, the part of mean(Δp) − M g/A that slugs crossing the
 window's ends account for. The bed weight
 M g / A comes from summary.json. Pressure drop: the series `pressure_drop` (p' plenum minus
-outlet, DESIGN.md §5), sampled every series interval; summary.json's mean_pressure_drop_pa
+outlet, docs/design.md §5), sampled every series interval; summary.json's mean_pressure_drop_pa
 averages every fluid step of the last half instead, so the two differ slightly.
 """
 import argparse

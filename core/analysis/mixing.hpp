@@ -2,10 +2,10 @@
 // Mixing of a bed of two colours on a coarse grid of sampling cells (Mema & Padding 2020, §4):
 //
 //   S(i,j,k) = -x1 ln x1 - x2 ln x2            (Eq. 34; 0 ln 0 := 0; x1, x2 number fractions in the cell)
-//   S_tot    = (1/S0) sum_ijk S(i,j,k) N_ijk/N  (Eq. 35; S0 = ln 2, numerics.md §8)
+//   S_tot    = (1/S0) sum_ijk S(i,j,k) N_ijk/N  (Eq. 35; S0 = ln 2, docs/numerics.md §8)
 //
 // with the paper's 5 x 5 x 35 grid over the full column by default. A particle belongs to the
-// cell of its centroid, index = min(floor(x/dx), n-1) per axis (numerics.md §9); a centroid
+// cell of its centroid, index = min(floor(x/dx), n-1) per axis (docs/numerics.md §9); a centroid
 // outside the column (e.g. above the open top) is put in the nearest cell and counted in
 // `outside`. Empty cells weigh 0. The Lacey index uses the same cells (see lacey below).
 //
@@ -86,7 +86,7 @@ struct ThresholdCrossing {
 };
 
 //! Sample times, not interpolated: t95 is the time of the first sample at or above the threshold
-//! (numerics.md §8; the paper samples every 0.01 s). Throws InputError if the spans differ in length.
+//! (docs/numerics.md §8; the paper samples every 0.01 s). Throws InputError if the spans differ in length.
 ThresholdCrossing threshold_crossing(std::span<const double> time, std::span<const double> value, double threshold);
 
 }  // namespace fluidbed::analysis

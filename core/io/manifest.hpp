@@ -1,5 +1,5 @@
 #pragma once
-// manifest.json of a results folder: what produced the run (DESIGN.md §5): fluidbed version, git
+// manifest.json of a results folder: what produced the run (docs/design.md §5): fluidbed version, git
 // commit of the source tree, compiler, build type and arch, HDF5 version, plugin files with their
 // SHA-256, threads, seeds, host, start time, command line.
 #include <cstdint>

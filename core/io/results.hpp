@@ -1,5 +1,5 @@
 #pragma once
-// The results folder of one run (DESIGN.md §5; layout in docs/outputs.md):
+// The results folder of one run (docs/design.md §5; layout in docs/outputs.md):
 //
 //   case.json        the fully merged case            (atomic)
 //   manifest.json    what produced the run            (atomic)

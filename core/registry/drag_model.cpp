@@ -97,7 +97,7 @@ std::uint32_t Hydrodynamics::needs() const noexcept {
 
 double volume_equivalent_diameter(const fluidbed_shape& shape) noexcept {
   if (shape.kind == FLUIDBED_SHAPE_SPHERE) return shape.diameter;
-  // V = pi d^2/4 (L - d) + pi d^3/6 (closures.md §0), d_v = (6 V / pi)^(1/3).
+  // V = pi d^2/4 (L - d) + pi d^3/6 (docs/closures.md §0), d_v = (6 V / pi)^(1/3).
   const double d = shape.diameter;
   const double volume = std::numbers::pi * d * d / 4.0 * (shape.length - d) + std::numbers::pi * d * d * d / 6.0;
   return std::cbrt(6.0 * volume / std::numbers::pi);

@@ -1,5 +1,5 @@
 #pragma once
-// Drag x voidage composition (closures.md §9) and the set of hydrodynamic models of a case.
+// Drag x voidage composition (docs/closures.md §9) and the set of hydrodynamic models of a case.
 //
 // An isolated-particle drag law (FLUIDBED_NEEDS_VOIDAGE_MODEL, e.g. hoelzer_sommerfeld) returns
 // beta_isolated [kg/s] and the Reynolds number it used; the voidage model named by its "voidage"
@@ -65,10 +65,10 @@ struct Hydrodynamics {
   bool empty() const noexcept { return !drag && !lift && !torque; }
 };
 
-//! The volume-equivalent diameter d_v = (6 V / pi)^(1/3) of a shape [m] (closures.md §0).
+//! The volume-equivalent diameter d_v = (6 V / pi)^(1/3) of a shape [m] (docs/closures.md §0).
 double volume_equivalent_diameter(const fluidbed_shape& shape) noexcept;
 
-//! Angle between axis u and slip w folded into [0, 90] degrees, atan2(|u x w|, |u . w|) (closures.md §0).
+//! Angle between axis u and slip w folded into [0, 90] degrees, atan2(|u x w|, |u . w|) (docs/closures.md §0).
 double incidence_angle_deg(const double* axis, const double* slip) noexcept;
 
 }  // namespace fluidbed

@@ -1,6 +1,6 @@
 #pragma once
 // The model registry: one table per family (drag, lift, torque, voidage), filled by loading plugin
-// libraries (the built-in models are plugins too, DESIGN.md §2). Names are unique per family;
+// libraries (the built-in models are plugins too, docs/design.md §2). Names are unique per family;
 // an unknown name is answered with the valid names. Libraries are never unloaded.
 //
 // Loading (loader.cpp): dlopen(RTLD_NOW | RTLD_LOCAL), the single entry symbol, the ABI major/minor

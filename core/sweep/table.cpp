@@ -165,7 +165,7 @@ ojson table_rows(const Sweep& sweep, const fs::path& out, const std::vector<RunO
     row["mean_pressure_drop_pa"] = at_or_null(summary, "/mean_pressure_drop_pa");
 
     // M g / A: the bed weight over the cross-section, what the fluidised bed's pressure drop
-    // should equal (DESIGN.md §6 rung 4).
+    // should equal (docs/design.md §6 rung 4).
     std::optional<double> weight;
     const auto mass = number(at_or_null(summary, "/total_particle_mass_kg"));
     const ojson g = at_or_null(case_json, "/gravity"), L = at_or_null(case_json, "/domain/size");

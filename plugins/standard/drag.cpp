@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 //
-// fluidbed_standard_drag: the standard drag models (closures.md §1-§4, §9, §10) as a plugin.
+// fluidbed_standard_drag: the standard drag models (docs/closures.md §1-§4, §9, §10) as a plugin.
 //   hoelzer_sommerfeld   isolated-particle law; the host multiplies beta by the voidage model
 //   sanjeevi_padding_sp  isolated-particle law; the host multiplies beta by the voidage model
 //   sanjeevi_padding_mp  multi-particle (AR-4), no voidage model
@@ -42,10 +42,10 @@ const fluidbed_param_desc kHoelzerSommerfeldParams[] = {
     reynolds_desc("\"superficial\""),
     {"newton_term_log", "string", "\"decadic\"", "", -HUGE_VAL, HUGE_VAL, "decadic|natural",
      "logarithm in the Newton term 0.42 10^(0.4 (-log Phi)^0.2): decadic (H&S, MFiX SuperDEM) or natural "
-     "(11 % larger at Phi = 0.779); closures.md §1"},
+     "(11 % larger at Phi = 0.779); docs/closures.md §1"},
     {"lengthwise_area", "string", "\"cosine\"", "", -HUGE_VAL, HUGE_VAL, "cosine|exact_mean",
      "A_par(theta): pi d^2/4 + d L_rod |cos theta| (the paper) or the exact mean over viewing directions normal to "
-     "the slip, pi d^2/4 + d L_rod (2/pi) E(sin theta); closures.md §1"},
+     "the slip, pi d^2/4 + d L_rod (2/pi) E(sin theta); docs/closures.md §1"},
 };
 
 const fluidbed_model_desc kHoelzerSommerfeld = sdk::describe<HoelzerSommerfeld>({
@@ -120,7 +120,7 @@ const fluidbed_param_desc kSanjeeviMpParams[] = {
     reynolds_desc("\"superficial\""),
     {"coefficients", "object", "{}", "", -HUGE_VAL, HUGE_VAL, nullptr,
      "overrides of Table 2: {\"phi0\": {\"a\"..\"g\", \"a1\"..\"a5\"}, \"phi90\": {..}} (e_90 = f_90 = 11.12 as "
-     "printed are uncertain, closures.md §4)"},
+     "printed are uncertain, docs/closures.md §4)"},
     allow_any_shape_desc(),
 };
 
@@ -151,7 +151,7 @@ class Gidaspow {
 
 const fluidbed_param_desc kGidaspowParams[] = {
     {"switch_fluid_fraction", "number", "0.8", "", 0.0, 1.0, nullptr,
-     "Ergun below this fluid fraction, Wen-Yu at and above it; closures.md §10"},
+     "Ergun below this fluid fraction, Wen-Yu at and above it; docs/closures.md §10"},
 };
 
 const fluidbed_model_desc kGidaspow = sdk::describe<Gidaspow>({

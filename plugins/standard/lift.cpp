@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 //
-// fluidbed_standard_lift: shape-induced lift of the AR-4 spherocylinder (closures.md §4-§6, §9).
+// fluidbed_standard_lift: shape-induced lift of the AR-4 spherocylinder (docs/closures.md §4-§6, §9).
 //   zastawny             F_L = 1/2 C_L(Re, phi) rho_f (pi/4) d_v^2 |w|^2 e_L, Table 3 coefficients
 //   sanjeevi_padding_mp  F_L = 3 pi mu_f d_v (Fbar_D,90 - Fbar_D,0) sin phi cos phi s |w| e_L
 #include "standard_plugin.hpp"

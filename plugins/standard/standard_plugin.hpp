@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // Shared pieces of the standard closure plugins (drag.cpp, voidage.cpp, lift.cpp, torque.cpp):
-// parameter reading, the coefficient overrides of closures.md §9, the AR-4 shape rule, input
+// parameter reading, the coefficient overrides of docs/closures.md §9, the AR-4 shape rule, input
 // checks with one-line messages, and the SIMD batch loop that feeds the closures/ kernels.
 //
 // The batch loop reads kWidth particles at a time into a closures::Block (whole-register loads and
@@ -206,7 +206,7 @@ inline cl::ParticleShape particle_shape(const fluidbed_shape& s) {
   return cl::ParticleShape::make_spherocylinder(s.diameter, s.length);
 }
 
-//! The AR-4 rule of closures.md §9: the Sanjeevi and Table 3 fits refuse another shape unless the
+//! The AR-4 rule of docs/closures.md §9: the Sanjeevi and Table 3 fits refuse another shape unless the
 //! case says allow_any_shape or overrides the coefficients.
 inline cl::ParticleShape ar4_shape(const fluidbed_shape& s, bool allow_any_shape, bool coefficients_overridden) {
   const cl::ParticleShape shape = particle_shape(s);
@@ -467,7 +467,7 @@ __attribute__((flatten)) void evaluate_voidage(const Kernel& kernel, const fluid
 inline constexpr fluidbed_param_desc reynolds_desc(const char* default_json) {
   return {"reynolds", "string", default_json, "", -HUGE_VAL, HUGE_VAL, "superficial|interstitial",
           "Reynolds-number basis: Re = rho_f d_v s |w| / mu_f with s = eps_f (superficial) or 1 (interstitial); "
-          "closures.md §9"};
+          "docs/closures.md §9"};
 }
 
 inline constexpr fluidbed_param_desc allow_any_shape_desc() {
@@ -478,7 +478,7 @@ inline constexpr fluidbed_param_desc allow_any_shape_desc() {
 inline constexpr fluidbed_param_desc voidage_desc() {
   return {"voidage", "string", "\"di_felice\"", "", -HUGE_VAL, HUGE_VAL, nullptr,
           "voidage model whose factor the host multiplies beta by: di_felice (eps_f^(2-chi)), none (1), or any "
-          "registered voidage model; closures.md §2, §9"};
+          "registered voidage model; docs/closures.md §2, §9"};
 }
 
 }  // namespace fluidbed::standard

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 //
-// fluidbed_standard_torque: the pitching torque of the AR-4 spherocylinder (closures.md §4-§6, §9).
+// fluidbed_standard_torque: the pitching torque of the AR-4 spherocylinder (docs/closures.md §4-§6, §9).
 //   zastawny             T = 1/2 C_T(Re, phi) rho_f (pi/8) d_v^3 |w|^2 e_T, Table 3 coefficients
 //   sanjeevi_padding_mp  T = 2 pi mu_f d_v^2 T_P,mag sin phi cos phi s |w| e_T, Table 4, with
-//                        T_p,isol = (Re/16) C_T^Zastawny(Re, 45 deg) (closures.md §4 decision)
+//                        T_p,isol = (Re/16) C_T^Zastawny(Re, 45 deg) (docs/closures.md §4 decision)
 #include "standard_plugin.hpp"
 
 namespace fluidbed::standard {
@@ -29,7 +29,7 @@ const fluidbed_param_desc kZastawnyParams[] = {
     reynolds_desc("\"interstitial\""),
     {"coefficients", "object", "{}", "", -HUGE_VAL, HUGE_VAL, nullptr,
      "overrides of the Table 3 torque coefficients: {\"c1\": .., ..., \"c10\": ..} (as printed they give about "
-     "1.4x the raw DNS torque, closures.md §5)"},
+     "1.4x the raw DNS torque, docs/closures.md §5)"},
     allow_any_shape_desc(),
 };
 

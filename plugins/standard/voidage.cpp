@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // fluidbed_standard_voidage: the voidage corrections an isolated-particle drag law composes with
-// (closures.md §2, §9). The host evaluates the voidage model named by the drag model's "voidage"
+// (docs/closures.md §2, §9). The host evaluates the voidage model named by the drag model's "voidage"
 // parameter on the same batch (inputs: the drag model's Re and eps_f) and multiplies beta by f.
 //   di_felice  f = eps_f^(2 - chi(Re))
 //   none       f = 1
@@ -44,7 +44,7 @@ class NoVoidage {
 const fluidbed_model_desc kNoVoidage = sdk::describe<NoVoidage>({
     "voidage", "none", "1.0.0",
     "no voidage correction: f = 1 (the isolated-particle drag as it is)",
-    "closures.md §9",
+    "docs/closures.md §9",
     "any",
     nullptr, 0,
     0,

@@ -1,6 +1,6 @@
 #pragma once
 // The closures/ kernels (double instantiation) for a model named as in the registry, with its
-// params as a case gives them (closures.md §9 names): the reference path that the reference tables
+// params as a case gives them (docs/closures.md §9 names): the reference path that the reference tables
 // check and that the plugins' SIMD batch path is compared with. The coefficient overrides are read
 // here directly, independently of the plugins' own parser.
 #include <cmath>

@@ -1,4 +1,4 @@
-// The sample values that closures.md documents (computed there by an independent Python
+// The sample values that docs/closures.md documents (computed there by an independent Python
 // evaluation), checked against the closures/ functions to the digits printed, plus the closure-level
 // limits the document asserts: geometry, the sphere limit and the Phi = 1 trap, the Eq. 19 sign,
 // the dilute limit of the multi-particle fit, T_p,isol, and the direction sense check of §6.
@@ -30,7 +30,7 @@ double cd_hs(double re, const cl::ParticleShape& s, double theta_deg, cl::Length
 
 }  // namespace
 
-TEST_CASE("closures.md §0: derived AR-4 and AR-1 geometry", "[closures][documented]") {
+TEST_CASE("docs/closures.md §0: derived AR-4 and AR-1 geometry", "[closures][documented]") {
   CHECK(std::fabs(kAr4.volume / 7.77544e-8 - 1) < 1e-6);
   CHECK(std::fabs(kAr4.surface / 1.13097e-4 - 1) < 1e-5);
   CHECK(printed(kAr4.equivalent_diameter * 1e3, 5.2955, 4));
@@ -46,11 +46,11 @@ TEST_CASE("closures.md §0: derived AR-4 and AR-1 geometry", "[closures][documen
   CHECK(std::fabs(1442 * kAr1.volume / 1.12407e-4 - 1) < 1e-5);
   CHECK(kAr1.sphericity == 1.0);              // exactly: never computed for a sphere
   CHECK(kAr1.equivalent_diameter == 0.0053);  // exactly
-  // With L_rod = L (the rejected reading) d_v would be 5.74 mm (closures.md §0).
+  // With L_rod = L (the rejected reading) d_v would be 5.74 mm (docs/closures.md §0).
   CHECK(printed(cl::volume_equivalent_diameter(0.003, 0.015) * 1e3, 5.74, 2));
 }
 
-TEST_CASE("closures.md §1: Hölzer-Sommerfeld sample values", "[closures][documented]") {
+TEST_CASE("docs/closures.md §1: Hölzer-Sommerfeld sample values", "[closures][documented]") {
   CHECK(printed(cd_hs(100, kAr4, 0), 0.867, 3));
   CHECK(printed(cd_hs(100, kAr4, 30), 1.338, 3));
   CHECK(printed(cd_hs(100, kAr4, 60), 1.694, 3));
@@ -73,7 +73,7 @@ TEST_CASE("closures.md §1: Hölzer-Sommerfeld sample values", "[closures][docum
   CHECK(printed(ratio, 1.11, 2));
 }
 
-TEST_CASE("closures.md §1: sphere limit and the Phi = 1 round-off trap", "[closures][documented]") {
+TEST_CASE("docs/closures.md §1: sphere limit and the Phi = 1 round-off trap", "[closures][documented]") {
   for (double theta : {0.0, 0.3, 1.0, pi / 2}) {
     const auto p = cl::hoelzer_sommerfeld_sphericities(kAr1, theta);
     CHECK(p.sphericity == 1.0);
@@ -84,7 +84,7 @@ TEST_CASE("closures.md §1: sphere limit and the Phi = 1 round-off trap", "[clos
   CHECK(cl::hoelzer_sommerfeld_newton_term(1.0 + 4e-16) == 0.42);  // (-log10 Phi)^0.2 would be NaN
   CHECK(cl::hoelzer_sommerfeld_newton_term(1.5) == 0.42);
   const double just_below = cl::hoelzer_sommerfeld_newton_term(1.0 - 4e-16) / 0.42 - 1.0;
-  CHECK(just_below > 6.0e-4);  // the 0.065 % of closures.md §1: why a sphere must not compute Phi
+  CHECK(just_below > 6.0e-4);  // the 0.065 % of docs/closures.md §1: why a sphere must not compute Phi
   CHECK(just_below < 7.0e-4);
   // A spherocylinder with L = d is a sphere, exactly.
   const auto degenerate_rod = cl::ParticleShape::make_spherocylinder(0.0053, 0.0053);
@@ -103,7 +103,7 @@ TEST_CASE("closures: complete elliptic integral E(k) by the AGM", "[closures][do
   CHECK(cl::complete_elliptic_e(std::sqrt(1 - kc * kc), kc) == Approx(1 + kc * kc / 2 * (std::log(4 / kc) - 0.5)).epsilon(1e-14));
 }
 
-TEST_CASE("closures.md §2: Di Felice chi and factor", "[closures][documented]") {
+TEST_CASE("docs/closures.md §2: Di Felice chi and factor", "[closures][documented]") {
   double chi_min = 10, re_min = 0;
   for (int i = -300; i <= 500; ++i) {
     const double re = std::pow(10.0, i / 100.0);
@@ -117,7 +117,7 @@ TEST_CASE("closures.md §2: Di Felice chi and factor", "[closures][documented]")
   CHECK(cl::di_felice_factor(0.0, 0.5) == Approx(std::pow(0.5, -1.7)).epsilon(1e-14));
 }
 
-TEST_CASE("closures.md §3: Sanjeevi et al. 2018 isolated drag against the raw DNS", "[closures][documented]") {
+TEST_CASE("docs/closures.md §3: Sanjeevi et al. 2018 isolated drag against the raw DNS", "[closures][documented]") {
   const auto& k0 = kTable2.phi0;
   const auto& k90 = kTable2.phi90;
   CHECK(printed(cl::sanjeevi_isolated_drag_coefficient(300, k0), 0.4203, 4));
@@ -129,8 +129,8 @@ TEST_CASE("closures.md §3: Sanjeevi et al. 2018 isolated drag against the raw D
   CHECK(std::fabs(cl::sanjeevi_isolated_drag_coefficient(300, k90) / 1.2974 - 1) < 0.01);
   CHECK(std::fabs(cl::sanjeevi_isolated_drag_coefficient(1000, k0) / 0.2146 - 1) < 0.01);
   CHECK(std::fabs(cl::sanjeevi_isolated_drag_coefficient(1000, k90) / 1.0832 - 1) < 0.01);
-  // the paper's printed sign, a5 (1 - exp(+a4 Re)), gives 0.375 at Re 300, phi = 0 (closures.md §3),
-  // 10 % below the DNS. (At Re 1000 it gives 0.059; closures.md prints 0.162 there, which no reading
+  // the paper's printed sign, a5 (1 - exp(+a4 Re)), gives 0.375 at Re 300, phi = 0 (docs/closures.md §3),
+  // 10 % below the DNS. (At Re 1000 it gives 0.059; docs/closures.md prints 0.162 there, which no reading
   // of the formula reproduced here.)
   auto paper_sign = [](double re, const cl::SanjeeviCoefficients& k) {
     return (k.a1 / re + k.a2 / std::pow(re, k.a3)) * std::exp(-k.a4 * re) + k.a5 * (1 - std::exp(k.a4 * re));
@@ -148,7 +148,7 @@ TEST_CASE("closures.md §3: Sanjeevi et al. 2018 isolated drag against the raw D
     CHECK(cl::sanjeevi_isolated_cd_re(re, std::log(re), k90) == Approx(cl::sanjeevi_isolated_drag_coefficient(re, k90) * re).epsilon(1e-13));
 }
 
-TEST_CASE("closures.md §4: multi-particle drag, lift and T_p,isol sample values", "[closures][documented]") {
+TEST_CASE("docs/closures.md §4: multi-particle drag, lift and T_p,isol sample values", "[closures][documented]") {
   const double f90 = cl::sanjeevi_normalised_drag(100, 0.3, kTable2.phi90);
   const double f0 = cl::sanjeevi_normalised_drag(100, 0.3, kTable2.phi0);
   CHECK(printed(f90, 32.1, 1));
@@ -181,7 +181,7 @@ TEST_CASE("closures.md §4: multi-particle drag, lift and T_p,isol sample values
   CHECK(cl::sanjeevi_isolated_torque(1e-12, std::log(1e-12)) < 1e-11);  // Stokes: no torque
 }
 
-TEST_CASE("closures.md §5: Zastawny Table 3 sample values and exponent signs", "[closures][documented]") {
+TEST_CASE("docs/closures.md §5: Zastawny Table 3 sample values and exponent signs", "[closures][documented]") {
   CHECK(printed(cl::zastawny_coefficient(300, pi / 4, cl::kZastawnyTorqueTable3), 0.948, 3));
   CHECK(printed(cl::zastawny_coefficient(1000, pi / 4, cl::kZastawnyTorqueTable3), 0.879, 3));
   CHECK(printed(cl::zastawny_coefficient(1, pi / 4, cl::kZastawnyLiftTable3), 1.16, 2));
@@ -191,7 +191,7 @@ TEST_CASE("closures.md §5: Zastawny Table 3 sample values and exponent signs", 
   for (double re : {0.1, 1.0, 300.0, 1e4})
     CHECK(cl::zastawny_coefficient_45(std::log(re), cl::kZastawnyTorqueTable3) ==
           Approx(cl::zastawny_coefficient(re, pi / 4, cl::kZastawnyTorqueTable3)).epsilon(1e-13));
-  // the sin and cos exponents stay positive for Re >= 1e-10 (closures.md §5, §6)
+  // the sin and cos exponents stay positive for Re >= 1e-10 (docs/closures.md §5, §6)
   for (const auto* k : {&cl::kZastawnyLiftTable3, &cl::kZastawnyTorqueTable3}) {
     for (double re : {1e-10, 1e-3, 0.1, 1.0, 1e3, 1e7}) {
       CHECK(k->c[4] + k->c[5] * std::pow(re, k->c[6]) > 0);
@@ -200,7 +200,7 @@ TEST_CASE("closures.md §5: Zastawny Table 3 sample values and exponent signs", 
   }
 }
 
-TEST_CASE("closures.md §6: direction vectors, sense check and degenerate cases", "[closures][documented]") {
+TEST_CASE("docs/closures.md §6: direction vectors, sense check and degenerate cases", "[closures][documented]") {
   const double phi = deg(30);
   const cl::Vec3T<double> w{2.0, 0.0, 0.0}, u{std::cos(phi), std::sin(phi), 0.0};
   const auto inc = cl::incidence(u, w);

@@ -47,7 +47,7 @@ TEST_CASE("verification: an empty column keeps a uniform inlet flow uniform (pap
 namespace {
 
 // Terminal velocity of a sphere by Hoelzer-Sommerfeld for Phi = 1, C_D = 24/Re + 3/sqrt(Re) + 0.42
-// (8/Re + 16/Re collapse to 24/Re; closures.md section 1), with the weight less buoyancy:
+// (8/Re + 16/Re collapse to 24/Re; docs/closures.md section 1), with the weight less buoyancy:
 // 1/2 C_D rho (pi/4) d^2 w^2 = (rho_p - rho) (pi/6) d^3 g. Written here, independently of the plugin.
 double hoelzer_sommerfeld_terminal_velocity(double d, double rho_p, double rho, double mu, double g) {
   const double net = (rho_p - rho) * std::numbers::pi / 6.0 * d * d * d * g;
@@ -113,7 +113,7 @@ TEST_CASE("verification: a fixed jittered lattice bed with gidaspow drag gives t
     CHECK(s["ergun_superficial_velocity_m_s"].get<double>() == Approx(u).epsilon(1e-12));
     CHECK(s["ergun_zone_fluid_fraction"].get<double>() == Approx(1.0 - std::numbers::pi / 6.0).epsilon(0.02));
     CHECK(s["ergun_ratio"].get<double>() == Approx(1.0).epsilon(0.03));
-    // Newton's-third-law leak of the implicit drag (numerics.md 1.3): leak = lag + transfer.
+    // Newton's-third-law leak of the implicit drag (docs/numerics.md 1.3): leak = lag + transfer.
     // lag = sum beta_p (u^n - u^{n+1})(x_p) vanishes in a steady fixed bed. transfer = sum_p beta_p
     // I(w)(x_p) - sum_c V K_c w_c: the particles weight the gas velocity by their own beta, the gas
     // gets the cell sum of beta times the cell-mean velocity. In a row of uniform voidage the two
@@ -154,10 +154,10 @@ double series_mean(h5::File& f, const std::string& name, int a = -1) {
 }  // namespace
 
 TEST_CASE("verification: the pressure drop of a small bed is the fluid force on its particles") {
-  // Mixture momentum (numerics.md 3): the gas takes from the pressure drop what it gives the
+  // Mixture momentum (docs/numerics.md 3): the gas takes from the pressure drop what it gives the
   // particles as drag, and the particles get the rest as the pressure force, so
   //   dp A = sum (F_drag + F_pressure - buoyancy) - leak
-  // (leak: the drag the gas does not see, numerics.md 1.3), with dp from the plenum below the inlet
+  // (leak: the drag the gas does not see, docs/numerics.md 1.3), with dp from the plenum below the inlet
   // to the outlet. At 2 x 1.58 m/s this loose bed of 1215 AR-1 spheres (eps 0.52 in a column 11
   // diameters wide) is below its own U_mf (about 3.3 m/s): it stays packed, the floor carries the
   // rest of its weight, and every term is steady.

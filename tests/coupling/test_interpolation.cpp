@@ -1,4 +1,4 @@
-// Interpolation of the MAC fields to particle centres (numerics.md §3).
+// Interpolation of the MAC fields to particle centres (docs/numerics.md §3).
 #include <catch2/catch.hpp>
 #include <random>
 #include <vector>

@@ -1,4 +1,4 @@
-// Bed generation (numerics.md §7) and rest: a small settled bed of each shape stays at rest for
+// Bed generation (docs/numerics.md §7) and rest: a small settled bed of each shape stays at rest for
 // 0.1 s (every speed below 1e-3 m/s) with the paper's contact parameters; halves by height.
 // The run continues from the contact histories at the end of settling (a bed file without them
 // first re-loads its tangential and rolling springs: that restart transient is recorded too).

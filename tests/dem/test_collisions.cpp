@@ -1,4 +1,4 @@
-// Binary collisions against analytic results (numerics.md §4.3, §9; DESIGN.md §6 rung 2).
+// Binary collisions against analytic results (docs/numerics.md §4.3, §9; docs/design.md §6 rung 2).
 // Each test picks its own step (>= 100 steps per contact) for the assertion and also records the
 // value at the production step of 1e-5 s.
 //   Linear spring-dashpot: e = exp(-zeta pi / sqrt(1 - zeta^2)) exactly, contact ending at zero
@@ -168,7 +168,7 @@ TEST_CASE("rod impacts: flat on a wall (two caps), end-on, and tip impacts", "[d
     (void)tw;
   }
   SECTION("tip impacts report their effective restitution") {
-    // numerics.md §9: the impact also turns the rod, so the centre-of-mass e_eff is not 0.43
+    // docs/numerics.md §9: the impact also turns the rod, so the centre-of-mass e_eff is not 0.43
     // (it may even be negative: the rod pivots on its tip and keeps falling). Recorded; asserted
     // only that energy is lost and the rod spins.
     const double tc = contact_duration(p, s, "rod tip-wall");
@@ -272,7 +272,7 @@ TEST_CASE("without damping and friction a collision conserves energy to second o
 }
 
 TEST_CASE("a rod sliding across another: bounded history, energy lost", "[dem][friction][rod]") {
-  // numerics.md §9: k_t |delta_t| <= mu |F_n| while sliding; no energy gain in a closed system.
+  // docs/numerics.md §9: k_t |delta_t| <= mu |F_n| while sliding; no energy gain in a closed system.
   ParticleStore s = make_store(ar4(), kDensity, 2);
   Parameters p = quiet_parameters();
   p.dt = 2e-6;

@@ -1,5 +1,5 @@
 // Closest points of two segments (dem/segments.hpp) against an independent brute-force search on
-// 10^5 random pairs, with the degenerate families of numerics.md §9: parallel, collinear,
+// 10^5 random pairs, with the degenerate families of docs/numerics.md §9: parallel, collinear,
 // crossing, coincident, and the continuity of the distance across the parallel switch.
 #include <catch2/catch.hpp>
 

@@ -69,7 +69,7 @@ TEST_CASE("PCG with constant coefficients converges in one iteration", "[fluid][
 
 TEST_CASE("PCG converges in few iterations for a bed-like coefficient field", "[fluid][pressure]") {
   // beta = eps^2/(rho eps/dt + K): a packed bed (eps 0.4, K 2.2e3) in the lower 20 cell rows,
-  // cell-to-cell noise of +-20 % in it, empty gas above (numerics.md §1.5: contrast ~4-10x).
+  // cell-to-cell noise of +-20 % in it, empty gas above (docs/numerics.md §1.5: contrast ~4-10x).
   const Grid g({10, 10, 70}, {0.15, 0.15, 1.05});
   const double rho = 1.2, dt = 1e-4;
   std::mt19937_64 rng(11);
@@ -119,7 +119,7 @@ TEST_CASE("PCG converges in few iterations for a bed-like coefficient field", "[
     double r2 = 0.0;
     for (std::size_t c = 0; c < g.cells(); ++c) r2 += (ax[c] - b[c]) * (ax[c] - b[c]);
     CHECK(std::sqrt(r2) <= 1.01e-8 * ref);
-    // numerics.md §1.5 expects 5-10 iterations to 1e-8 from a cold start for a smooth contrast;
+    // docs/numerics.md §1.5 expects 5-10 iterations to 1e-8 from a cold start for a smooth contrast;
     // random noise in every bed cell is harder. Bound: 40 (CG without preconditioner needs ~150).
     INFO("preconditioner " << int(p) << ": " << res.iterations << " iterations");
     CHECK(res.iterations <= 40);

@@ -1,4 +1,4 @@
-// Verification of the gas solver against analytic results (numerics.md §1, §9; DESIGN.md §6 rung 3).
+// Verification of the gas solver against analytic results (docs/numerics.md §1, §9; docs/design.md §6 rung 3).
 // Each check states its reference value and tolerance. "Round-off" checks run the PCG to a
 // relative residual of 1e-13 and allow 1e-10 relative on velocities and 1e-9 on pressures: the
 // PCG may accept a warm start without iterating, so tolerance-level errors persist over steps
@@ -134,7 +134,7 @@ TEST_CASE("A fixed bed filling the column gives -dp'/dz = K U / eps^2 exactly", 
 }
 
 TEST_CASE("A fixed bed with the Ergun coefficient gives the Ergun pressure drop", "[fluid][verification]") {
-  // closures.md §10: with eps < 0.8 the Gidaspow/Ergun cell coefficient is
+  // docs/closures.md §10: with eps < 0.8 the Gidaspow/Ergun cell coefficient is
   //   K = beta_cell = 150 eps_s^2 mu / (eps d^2) + 1.75 eps_s rho |w| / d,   w interstitial slip,
   // and model A then gives the Ergun pressure gradient
   //   -dp/dz = 150 mu U eps_s^2 / (eps^3 d^2) + 1.75 rho U^2 eps_s / (eps^3 d),   U = eps |w|.
@@ -211,7 +211,7 @@ TEST_CASE("Mass is conserved every step while the void fraction changes", "[flui
 
 TEST_CASE("The solids-continuity source gives div(eps_f u) = -div((1-eps) u_s) in every cell",
           "[fluid][verification]") {
-  // numerics.md §1.2 step 3, option "a" of CFDEM: d(eps)/dt = div((1-eps) u_s) with the solids
+  // docs/numerics.md §1.2 step 3, option "a" of CFDEM: d(eps)/dt = div((1-eps) u_s) with the solids
   // volume flux J = (1-eps) u_s at cell centres, face values the mean of two cells and none
   // through the boundary. A slab of rising particles (J_z = 0.02 m/s in rows 5..14) gives sources
   // of -+J/(2 dz) at its lower and upper two rows; the gas flux must balance them.
@@ -280,7 +280,7 @@ TEST_CASE("PCG needs few iterations in a bubbling-bed-like state", "[fluid][pres
       max_later = std::max(max_later, it), total_later += it;
   }
   const double mean_later = double(total_later) / (steps - 1);
-  // numerics.md §1.5 expects 5-10 iterations to 1e-8 from a cold start and 2-4 warm-started.
+  // docs/numerics.md §1.5 expects 5-10 iterations to 1e-8 from a cold start and 2-4 warm-started.
   // Measured (docs/fluid.md): first 14, mean 5.0, max 13 during the inlet ramp. Bounds with margin:
   INFO("first step " << first << ", later steps mean " << mean_later << ", max " << max_later << " iterations");
   CHECK(first <= 20);

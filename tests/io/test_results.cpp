@@ -243,7 +243,7 @@ TEST_CASE("sha256: FIPS 180-4 test vectors") {
   CHECK(io::sha256_file(file) == io::sha256_hex(bytes));
 }
 
-TEST_CASE("manifest: the keys DESIGN.md §5 asks for") {
+TEST_CASE("manifest: the keys docs/design.md §5 asks for") {
   const fs::path plugin = scratch("libfake_plugin.so");
   write_file_atomically(plugin, "abc");
   io::ManifestInput in;

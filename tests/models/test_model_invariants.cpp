@@ -1,4 +1,4 @@
-// The invariants of closures.md §6, §9 and §10 for every registered model, through the plugins.
+// The invariants of docs/closures.md §6, §9 and §10 for every registered model, through the plugins.
 // Generic ones by family (zero slip, head-tail symmetry, directions of lift and torque, degenerate
 // angles, continuity near 0 and 90 deg) and specific ones by model (sphere limit, dilute limits,
 // Ergun, ...). A registered model without an entry in kSpecific fails the coverage test.
@@ -119,7 +119,7 @@ void vector_directions(const ModelInfo& m) {
       CHECK(std::fabs(dot3(v, u)) <= 1e-12 * norm3(v) * norm3(u));   // and to the axis
     }
   }
-  // sense check of closures.md §6: slip +x, axis tilted towards +y: lift along -y, torque along +z
+  // sense check of docs/closures.md §6: slip +x, axis tilted towards +y: lift along -y, torque along +z
   const Outputs s = run(m, json::object(), shape, at_angle(speed_for(50.0, shape), pi / 6, 0.7));
   if (lift) {
     CHECK(s.vec(0)[1] < 0.0);
@@ -180,7 +180,7 @@ std::vector<std::pair<const char*, std::function<void(const ModelInfo&)>>> gener
 // --- specific invariants ------------------------------------------------------------------------
 
 double hs_sphere_beta_isolated(double re, double s, double d) {
-  // closures.md §1 sphere: C_D = 24/Re + 3/sqrt(Re) + 0.42, beta = 1/2 C_D rho (pi/4) d^2 |w|, |w| = Re mu/(rho d s)
+  // docs/closures.md §1 sphere: C_D = 24/Re + 3/sqrt(Re) + 0.42, beta = 1/2 C_D rho (pi/4) d^2 |w|, |w| = Re mu/(rho d s)
   const double cd = 24.0 / re + 3.0 / std::sqrt(re) + 0.42;
   return 0.5 * cd * kRho * pi / 4 * d * d * (re * kMu / (kRho * d * s));
 }
@@ -268,7 +268,7 @@ double printed_f_isol(double re, const cl::SanjeeviCoefficients& k) {
 }
 
 void mp_lift_dilute_limit(const ModelInfo& m) {
-  // closures.md §9: at eps_s = 0, F_L = 3 pi mu d_v (F_d,isol,90 - F_d,isol,0) sin phi cos phi s |w| e_L,
+  // docs/closures.md §9: at eps_s = 0, F_L = 3 pi mu d_v (F_d,isol,90 - F_d,isol,0) sin phi cos phi s |w| e_L,
   // with e_L = -y for slip +x and axis tilted towards +y
   const cl::SanjeeviDragTable t2;
   const double dv = volume_equivalent_diameter(kAr4);
@@ -282,7 +282,7 @@ void mp_lift_dilute_limit(const ModelInfo& m) {
       CHECK(-o.vec(0)[1] == Approx(expected).epsilon(1e-12));
     }
   }
-  // by design it does not equal the Zastawny lift (closures.md §5): about 4x at Re 1, 45 deg
+  // by design it does not equal the Zastawny lift (docs/closures.md §5): about 4x at Re 1, 45 deg
   const double s = speed_for(1.0, kAr4);
   const double mp = norm3(run(m, json::object(), kAr4, at_angle(s, pi / 4, 1.0)).vec(0));
   const double z = norm3(run(model(Family::lift, "zastawny"), json::object(), kAr4, at_angle(s, pi / 4, 1.0)).vec(0));
@@ -290,7 +290,7 @@ void mp_lift_dilute_limit(const ModelInfo& m) {
 }
 
 void mp_torque_dilute_limit(const ModelInfo& m) {
-  // closures.md §9: at eps_s = 0, T = 2 pi mu d_v^2 T_p,isol sin phi cos phi s |w| e_T, with
+  // docs/closures.md §9: at eps_s = 0, T = 2 pi mu d_v^2 T_p,isol sin phi cos phi s |w| e_T, with
   // T_p,isol = (Re/16) C_T^Z(Re, 45 deg); it equals the Zastawny torque only at 45 deg
   const double dv = volume_equivalent_diameter(kAr4);
   const ModelInfo& z = model(Family::torque, "zastawny");
@@ -325,7 +325,7 @@ void zastawny_coefficient_through_plugin(const ModelInfo& m) {
       CHECK(norm3(o.vec(0)) / reference == Approx(cl::zastawny_coefficient(re, phi, k)).epsilon(1e-12));
     }
   }
-  if (!lift) {  // closures.md §5: 0.948 / 0.879 at Re 300 / 1000, 45 deg
+  if (!lift) {  // docs/closures.md §5: 0.948 / 0.879 at Re 300 / 1000, 45 deg
     const double ref = 0.5 * kRho * pi / 8 * dv * dv * dv;
     const double s300 = speed_for(300, kAr4), s1000 = speed_for(1000, kAr4);
     CHECK(norm3(run(m, json::object(), kAr4, at_angle(s300, pi / 4, 1)).vec(0)) / (ref * s300 * s300) == Approx(0.948).margin(5e-4));
@@ -353,7 +353,7 @@ void gidaspow_ergun_and_jump(const ModelInfo& m) {
       CHECK(dpdz == Approx(ergun).epsilon(1e-12));
     }
   }
-  // the jump at eps_f = 0.8: Ergun just below, Wen-Yu at and above (closures.md §10)
+  // the jump at eps_f = 0.8: Ergun just below, Wen-Yu at and above (docs/closures.md §10)
   for (double w : {0.05, 1.0, 3.0}) {
     const double below = run(m, json::object(), kSphere, at_angle(w, 0, std::nextafter(0.8, 0.0))).at(0);
     const double at = run(m, json::object(), kSphere, at_angle(w, 0, 0.8)).at(0);
@@ -427,7 +427,7 @@ TEST_CASE("models: every registered model has invariant coverage", "[models][inv
   }
 }
 
-TEST_CASE("models: invariants of closures.md §6, §9, §10 through the plugins", "[models][invariants]") {
+TEST_CASE("models: invariants of docs/closures.md §6, §9, §10 through the plugins", "[models][invariants]") {
   for (const ModelInfo* m : standard_registry().models()) {
     const auto specific = kSpecific.find({m->family, m->name});
     for (const auto& [name, check] : generic(m->family)) {

@@ -1,5 +1,5 @@
-// Stress and bad input for every registered model, through the plugins (closures.md §9,
-// numerics.md §9): Re 1e-12..1e7, eps_f 0.3..1, exactly parallel and perpendicular axes, tiny and
+// Stress and bad input for every registered model, through the plugins (docs/closures.md §9,
+// docs/numerics.md §9): Re 1e-12..1e7, eps_f 0.3..1, exactly parallel and perpendicular axes, tiny and
 // huge slips give finite outputs, never NaN; NaN/inf inputs, a fluid fraction outside (0, 1] and a
 // zero axis give an error that names the particle and the field; the AR-4 shape rule; parameter
 // errors with the valid choices.
@@ -262,7 +262,7 @@ TEST_CASE("models: parameter errors say what is wrong and the valid choices", "[
   CHECK(e.find("di_felice") != std::string::npos);
   e = create_error(Family::drag, "gidaspow", {{"switch_fluid_fraction", 1.5}}, kSphere);
   CHECK_FALSE(e.empty());
-  // overridden e_90 / f_90 (the [?] of closures.md §4) change the drag
+  // overridden e_90 / f_90 (the [?] of docs/closures.md §4) change the drag
   const Particles p = eleven_good();
   const Outputs base = run(model(Family::drag, "sanjeevi_padding_mp"), json::object(), kAr4, p);
   const Outputs other = run(model(Family::drag, "sanjeevi_padding_mp"), {{"coefficients", {{"phi90", {{"e", 1.5}, {"f", 8.0}}}}}}, kAr4, p);

@@ -24,7 +24,7 @@ const fluidbed_shape kRod{FLUIDBED_SHAPE_SPHEROCYLINDER, 0.003, 0.012};
 }  // namespace
 
 TEST_CASE("volume-equivalent diameter and incidence angle") {
-  CHECK(volume_equivalent_diameter(kRod) == Approx(5.2955e-3).epsilon(1e-4));  // closures.md §0
+  CHECK(volume_equivalent_diameter(kRod) == Approx(5.2955e-3).epsilon(1e-4));  // docs/closures.md §0
   const fluidbed_shape sphere{FLUIDBED_SHAPE_SPHERE, 0.0053, 0.0053};
   CHECK(volume_equivalent_diameter(sphere) == 0.0053);
   const double u[3] = {0, 0, 1};

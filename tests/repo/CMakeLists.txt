@@ -3,8 +3,8 @@ add_test(NAME repo:readme_commands_executable
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_commands.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo:readme_commands_executable PROPERTIES LABELS repo)
 
-# Every document a tracked file cites is in the repository (no ../shared, no untracked .md/.json/.py/.sh
-# path); a clone has nothing beside the checkout.
+# Every document a tracked file cites is in the repository (no folder beside or above the checkout, no
+# untracked .md/.json/.py/.sh path): a clone has nothing beside the checkout.
 add_test(NAME repo:citations_resolve
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo:citations_resolve PROPERTIES LABELS repo)

@@ -94,7 +94,8 @@ def main():
                 token = m.group(1)
                 if SHARED.search(token):
                     continue  # reported above
-                if code and not token.endswith(".md") and line[:m.start()].count('"') % 2 == 1:
+                before = line[:m.start()]
+                if code and not token.endswith(".md") and (before.count('"') % 2 == 1 or 'R"(' in before):
                     continue  # a .json/.py/.sh name in a C++ string literal: a test's scratch file
                 if "://" in line[max(0, m.start() - 200):m.start()] and re.search(r"https?://\S*$", line[:m.start()]):
                     continue  # part of a URL

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
     return usage("--preconditioner: valid: laplacian, scaled_laplacian, layered, scaled_layered");
   omp_set_num_threads(threads);
 
-  // The paper's case (Mema & Padding 2020, Table 5; numerics.md §0).
+  // The paper's case (Mema & Padding 2020, Table 5; docs/numerics.md §0).
   const bool rod = shape_name == "ar4";
   const Shape shape = rod ? Shape{ShapeKind::spherocylinder, 3e-3, 12e-3} : Shape{ShapeKind::sphere, 5.3e-3, 5.3e-3};
   const std::size_t n = 32500;
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
   for (std::size_t p = 0; p < n; ++p) {
     store.position[p] = {0.15 * u01(rng), 0.15 * u01(rng), bed_height * u01(rng)};
     store.velocity[p] = {vel(rng), vel(rng), vel(rng)};
-    store.drag_beta[p] = 2.8e-4 * (0.5 + u01(rng));  // numerics.md §0: beta_p ~ 2.8e-4 kg/s at U_mf
+    store.drag_beta[p] = 2.8e-4 * (0.5 + u01(rng));  // docs/numerics.md §0: beta_p ~ 2.8e-4 kg/s at U_mf
     if (rod) {
       Vec3 u{normal(rng), normal(rng), normal(rng)};
       store.axis[p] = u / norm(u);

@@ -1,5 +1,5 @@
 // `fluidbed bench dem --shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--json]`
-// (DESIGN.md §4): times the DEM on the paper's bed with the LIGGGHTS anchor's parameters.
+// (docs/design.md §4): times the DEM on the paper's bed with the LIGGGHTS anchor's parameters.
 #include <cstdio>
 #include <iostream>
 

@@ -114,7 +114,7 @@ int cmd_closure_eval(const Tokens& tokens) {
       throw InputError("fluidbed closure eval --axis: must be a finite non-zero vector, got " + *args.value("--axis"));
     // The ABI passes a unit axis. One that is unit to round-off is passed as given: rescaling it by
     // 1 +- 1e-16 moves u x w and u . w by an ulp, a relative change of 1e-16 / sin(phi) (or cos) in
-    // lift and torque near 0 and 90 deg (closures.md §6; the standard models are scale-invariant in u).
+    // lift and torque near 0 and 90 deg (docs/closures.md §6; the standard models are scale-invariant in u).
     if (std::fabs(n - 1.0) > 1e-12) axis /= n;
   }
   const double eps = args.number("--fluid-fraction");

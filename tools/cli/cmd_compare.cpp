@@ -1,5 +1,5 @@
 // `fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]`
-//                                                                                 (DESIGN.md §4)
+//                                                                                 (docs/design.md §4)
 // Runs the runs of a sweep file (docs/study.md) as separate `fluidbed run` processes, J at a time,
 // skipping finished ones and resuming unfinished ones; writes the table (OUT/table.{csv,md},
 // OUT/compare.json) and the plots (OUT/plots/, tools/plots/plot_sweep.py with /usr/bin/python3),

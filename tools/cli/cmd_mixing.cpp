@@ -1,4 +1,4 @@
-// `fluidbed mixing RESULTS [--grid NX,NY,NZ] [--csv FILE]`                    (DESIGN.md §4)
+// `fluidbed mixing RESULTS [--grid NX,NY,NZ] [--csv FILE]`                    (docs/design.md §4)
 // The mixing analysis of a finished (or running) run, offline from its results.h5: the same
 // functions as the online analysis, so on the same grid the numbers agree exactly. Prints one
 // JSON object on stdout; --csv also writes the per-snapshot table.

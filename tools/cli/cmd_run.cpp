@@ -1,5 +1,5 @@
 // `fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N]`
-// `fluidbed run --resume DIR [--threads N] [--set /time/end=T]`               (DESIGN.md §4)
+// `fluidbed run --resume DIR [--threads N] [--set /time/end=T]`               (docs/design.md §4)
 #include <cmath>
 #include <cstdlib>
 

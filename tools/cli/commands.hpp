@@ -1,5 +1,5 @@
 #pragma once
-// The subcommands of `fluidbed` (DESIGN.md §4). Each takes the tokens after its own words and
+// The subcommands of `fluidbed` (docs/design.md §4). Each takes the tokens after its own words and
 // returns the exit status: 0 success, 1 a failure while running, 2 bad input. They may also throw
 // fluidbed::InputError (-> 2) or fluidbed::RunError (-> 1); main() prints the message.
 #include <string>

@@ -1,5 +1,5 @@
 // `fluidbed`: the command-line entry point. Dispatches to the subcommands of commands.hpp and maps
-// errors to exit codes (DESIGN.md §4): 0 success, 1 failure while running, 2 bad input.
+// errors to exit codes (docs/design.md §4): 0 success, 1 failure while running, 2 bad input.
 #include <unistd.h>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT
  *
  * fluidbed plugin ABI: the only header that crosses a plugin's shared-library boundary.
- * Plain C: no exception, std::string, nlohmann::json or Eigen object crosses it (DESIGN.md §2).
+ * Plain C: no exception, std::string, nlohmann::json or Eigen object crosses it (docs/design.md §2).
  *
  * A plugin exports exactly one symbol, fluidbed_plugin_entry. The host calls it once, right after
  * dlopen(RTLD_NOW | RTLD_LOCAL), with a host table. The plugin writes the ABI it was built for into

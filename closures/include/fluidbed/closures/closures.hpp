@@ -1,5 +1,5 @@
 #pragma once
-// All closures of closures.md, pure header-only functions and model kernels (fluidbed::closures).
+// All closures of docs/closures.md, pure header-only functions and model kernels (fluidbed::closures).
 // Add simd.hpp to instantiate the kernels for SIMD blocks.
 #include "fluidbed/closures/di_felice.hpp"
 #include "fluidbed/closures/geometry.hpp"

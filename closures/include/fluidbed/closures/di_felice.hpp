@@ -1,5 +1,5 @@
 #pragma once
-// Di Felice (1994) voidage function (closures.md §2; paper Eqs. 9-10).
+// Di Felice (1994) voidage function (docs/closures.md §2; paper Eqs. 9-10).
 // Source: R. Di Felice, Int. J. Multiphase Flow 20 (1994) 153-159.
 //
 //   chi(Re) = 3.7 - 0.65 exp[-(1.5 - log10 Re)^2 / 2]

@@ -1,14 +1,14 @@
 #pragma once
 // Geometry of the two particle shapes of the study: spheres and spherocylinders (a cylinder of
 // diameter d and cylindrical length L - d capped by two hemispheres; L is the total tip-to-tip
-// length). closures.md §0 and numerics.md §0 / §4.6. All lengths in m, volumes in m^3, areas in
+// length). docs/closures.md §0 and docs/numerics.md §0 / §4.6. All lengths in m, volumes in m^3, areas in
 // m^2, masses in kg, moments of inertia in kg m^2.
 #include <cmath>
 #include <numbers>
 
 namespace fluidbed::closures {
 
-//! Length of the cylindrical part of a spherocylinder, L_rod = L - d [m] (closures.md §0).
+//! Length of the cylindrical part of a spherocylinder, L_rod = L - d [m] (docs/closures.md §0).
 constexpr double cylinder_length(double d, double L) noexcept { return L - d; }
 
 //! Volume V = pi d^2/4 L_rod + pi d^3/6 [m^3]; a sphere is L = d.
@@ -27,8 +27,8 @@ inline double volume_equivalent_diameter(double d, double L) noexcept {
   return std::cbrt(6.0 * spherocylinder_volume(d, L) / std::numbers::pi);
 }
 
-//! Sphericity Phi = pi^(1/3) (6V)^(2/3) / A [-] (Hölzer & Sommerfeld; closures.md §1).
-//! Exactly 1 for a sphere (the Phi = 1 round-off trap of closures.md §1: never computed for spheres).
+//! Sphericity Phi = pi^(1/3) (6V)^(2/3) / A [-] (Hölzer & Sommerfeld; docs/closures.md §1).
+//! Exactly 1 for a sphere (the Phi = 1 round-off trap of docs/closures.md §1: never computed for spheres).
 inline double sphericity(double d, double L) noexcept {
   if (L == d) return 1.0;
   const double V = spherocylinder_volume(d, L);
@@ -46,7 +46,7 @@ struct Inertia {
   double transverse;  //!< about any axis through the centre normal to the symmetry axis
 };
 
-//! numerics.md §4.6: cylinder mass m_c = rho pi R^2 h, hemisphere mass m_h = rho 2/3 pi R^3 each;
+//! docs/numerics.md §4.6: cylinder mass m_c = rho pi R^2 h, hemisphere mass m_h = rho 2/3 pi R^3 each;
 //! I_axial = m_c R^2/2 + 2 (2/5) m_h R^2 ... written as 4/5 m_h R^2 for the two caps together,
 //! I_trans = m_c (R^2/4 + h^2/12) + 2 m_h (2R^2/5 + h^2/4 + 3hR/8). A sphere gives m d^2/10 for both.
 constexpr Inertia spherocylinder_inertia(double rho_p, double d, double L) noexcept {
@@ -61,7 +61,7 @@ constexpr Inertia spherocylinder_inertia(double rho_p, double d, double L) noexc
 
 
 //! Everything the closures need to know about a particle's shape, computed once per model instance.
-//! A sphere carries Phi = 1 exactly and d_v = d exactly (the Phi = 1 trap of closures.md §1).
+//! A sphere carries Phi = 1 exactly and d_v = d exactly (the Phi = 1 trap of docs/closures.md §1).
 struct ParticleShape {
   bool sphere = true;
   double diameter = 0.0;        //!< d: sphere or cylinder diameter [m]
@@ -77,7 +77,7 @@ struct ParticleShape {
   //! L/D of a spherocylinder (1 for a sphere).
   double aspect_ratio() const noexcept { return length / diameter; }
   //! The AR-4 shape of the Sanjeevi / Table 3 fits: any spherocylinder with L/D = 4 (the fits are
-  //! dimensionless, closures.md §9), to a relative 1e-9.
+  //! dimensionless, docs/closures.md §9), to a relative 1e-9.
   bool is_ar4() const noexcept { return !sphere && std::fabs(aspect_ratio() - 4.0) <= 4e-9; }
 
  private:

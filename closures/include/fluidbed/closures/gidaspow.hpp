@@ -1,5 +1,5 @@
 #pragma once
-// Gidaspow (1994) drag: Ergun below a switch fluid fraction (0.8), Wen & Yu above (closures.md §10).
+// Gidaspow (1994) drag: Ergun below a switch fluid fraction (0.8), Wen & Yu above (docs/closures.md §10).
 // Source: D. Gidaspow, Multiphase Flow and Fluidization, Academic Press (1994); S. Ergun, Chem.
 // Eng. Prog. 48 (1952) 89; C.Y. Wen, Y.H. Yu, Chem. Eng. Prog. Symp. Ser. 62 (1966) 100.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Hölzer & Sommerfeld (2008) drag coefficient of non-spherical particles (closures.md §1; paper
+// Hölzer & Sommerfeld (2008) drag coefficient of non-spherical particles (docs/closures.md §1; paper
 // Eqs. 11-14). Source: A. Hölzer, M. Sommerfeld, Powder Technol. 184 (2008) 361-365.
 //
 //   C_D = 8/(Re sqrt(Phi_par)) + 16/(Re sqrt(Phi)) + 3/(sqrt(Re) Phi^(3/4))
@@ -11,11 +11,11 @@
 //   A_e      = pi d_v^2 / 4
 //
 // Re is the particle Reynolds number with d_v (reynolds.hpp). Units: C_D and the sphericities are
-// dimensionless; areas m^2. Validity: no fitted range is given by closures.md (the correlation is
+// dimensionless; areas m^2. Validity: no fitted range is given by docs/closures.md (the correlation is
 // shape-general and meant for Stokes to Newton regimes), so nothing is counted as outside.
 // A sphere uses Phi = Phi_par = Phi_perp = 1 exactly (the Phi = 1 round-off trap: the Newton term
 // has an infinite slope at Phi = 1), and any Phi >= 1 gives the Newton term 0.42 exactly.
-// Variants (closures.md §1): the natural log in the Newton term (a Basilisk utility; 11 % larger at
+// Variants (docs/closures.md §1): the natural log in the Newton term (a Basilisk utility; 11 % larger at
 // Phi = 0.779) and the exact mean lengthwise projection A_par = pi d^2/4 + d L_rod (2/pi) E(sin theta).
 //
 // The drag force F_D = beta w with beta = 1/2 C_D rho_f (pi/4) d_v^2 |w| (Eq. 9 without the voidage
@@ -35,7 +35,7 @@ namespace fluidbed::closures {
 enum class NewtonLog { decadic, natural };
 enum class LengthwiseArea { cosine, exact_mean };
 
-//! Options of closures.md §1; the defaults are the paper's and H&S's.
+//! Options of docs/closures.md §1; the defaults are the paper's and H&S's.
 struct HoelzerSommerfeldOptions {
   NewtonLog newton_log = NewtonLog::decadic;
   LengthwiseArea lengthwise_area = LengthwiseArea::cosine;
@@ -71,7 +71,7 @@ inline double hoelzer_sommerfeld_newton_term(double phi, NewtonLog log = NewtonL
   return 0.42 * std::pow(10.0, 0.4 * std::pow(-lg, 0.2));
 }
 
-//! Projected areas and sphericities of a shape at incidence theta (closures.md §1).
+//! Projected areas and sphericities of a shape at incidence theta (docs/closures.md §1).
 struct HoelzerSommerfeldSphericities {
   double sphericity;  //!< Phi
   double lengthwise;  //!< Phi_par

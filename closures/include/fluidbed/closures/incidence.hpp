@@ -1,5 +1,5 @@
 #pragma once
-// Incidence angle and the lift and torque direction vectors (closures.md §0 and §6; paper Eqs. 23, 28).
+// Incidence angle and the lift and torque direction vectors (docs/closures.md §0 and §6; paper Eqs. 23, 28).
 //
 // phi = atan2(|u x w|, |u . w|) in [0, pi/2] is the angle between the particle axis u and the slip
 // w = v_f - v_p, folded so that u and -u (and theta, 180 deg - theta) give the same result. The
@@ -27,7 +27,7 @@
 
 namespace fluidbed::closures {
 
-//! Relative tolerance of the degenerate directions (closures.md §6).
+//! Relative tolerance of the degenerate directions (docs/closures.md §6).
 inline constexpr double kDirectionTolerance = 1e-12;
 
 template <class T>

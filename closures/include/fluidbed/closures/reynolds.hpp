@@ -1,9 +1,9 @@
 #pragma once
-// Particle Reynolds number and its basis (closures.md §2, §4, §9).
+// Particle Reynolds number and its basis (docs/closures.md §2, §4, §9).
 //
 //   Re = rho_f d_v s |w| / mu_f,   s = eps_f (superficial slip) or s = 1 (interstitial slip)
 //
-// superficial: Di Felice's derivation, CFDEMcoupling, MFiX, and (decision [D] of closures.md §4) the
+// superficial: Di Felice's derivation, CFDEMcoupling, MFiX, and (decision [D] of docs/closures.md §4) the
 // PR-DNS behind the Sanjeevi & Padding fits; interstitial: the paper's text read literally. The two
 // agree at eps_f = 1.
 #include "fluidbed/closures/numeric.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Sanjeevi, Kuipers & Padding (2018) isolated-particle drag and Sanjeevi & Padding (2020)
-// multi-particle drag, lift and torque of the AR-4 spherocylinder (closures.md §3, §4; paper
+// multi-particle drag, lift and torque of the AR-4 spherocylinder (docs/closures.md §3, §4; paper
 // Eqs. 15-21, 25-26, 30-33, Tables 2 and 4).
 // Sources: S.K.P. Sanjeevi, J.A.M. Kuipers, J.T. Padding, Int. J. Multiphase Flow 106 (2018)
 // 325-337; S.K.P. Sanjeevi, J.T. Padding, AIChE J. 66(6) (2020) e16951 (arXiv:1903.08164).
@@ -15,13 +15,13 @@
 //   lift:   F_L = 3 pi mu_f d_v (Fbar_D,90 - Fbar_D,0) sin phi cos phi s |w| e_L   (Eqs. 25, 26)
 //   torque: T   = 2 pi mu_f d_v^2 T_P,mag sin phi cos phi s |w| e_T               (Eqs. 30, 31)
 //           T_P,mag = T_p,isol (1 - es)^2 + Re^a es^b [c (1 - es) + d es^3/(1 - es)] + e es (1 - es)^2 Re
-//           T_p,isol(Re) = (Re/16) C_T^Zastawny(Re, 45 deg)   (decision [D] of closures.md §4)
+//           T_p,isol(Re) = (Re/16) C_T^Zastawny(Re, 45 deg)   (decision [D] of docs/closures.md §4)
 // es = eps_s = 1 - eps_f, s = the Reynolds basis factor (superficial eps_f by default, decision [D]).
 // Units: the F-bar and T-bar are dimensionless, beta kg/s, F N, T N m.
 // Validity: isolated 0.1 <= Re <= 2000 [D, the DNS range]; multi-particle 0.1 <= Re <= 1000 and
 // 0.1 <= eps_s <= 0.5 (AIChE J. abstract); AR-4 only. At eps_s = 0 the multi-particle forms reduce
 // exactly to the isolated ones (es^d is taken as its limit 0, not exp(d ln 0)).
-// Open points (closures.md §4 [?]): e_90 = f_90 = 11.12 as printed, possibly an OCR duplication;
+// Open points (docs/closures.md §4 [?]): e_90 = f_90 = 11.12 as printed, possibly an OCR duplication;
 // both are parameters.
 #include <cmath>
 #include <numbers>
@@ -117,7 +117,7 @@ inline double sanjeevi_normalised_drag(double re, double solids_fraction, const 
   return sanjeevi_normalised_drag(re, std::log(re), SolidsTerms<double>(1.0 - solids_fraction), k);
 }
 
-//! T_p,isol(Re) = (Re/16) C_T^Zastawny(Re, 45 deg) [-] with Table 3 (closures.md §4 decision [D]).
+//! T_p,isol(Re) = (Re/16) C_T^Zastawny(Re, 45 deg) [-] with Table 3 (docs/closures.md §4 decision [D]).
 template <class T>
 T sanjeevi_isolated_torque(const T& re, const T& ln_re) {
   return re * (1.0 / 16.0) * zastawny_coefficient_45(ln_re, kZastawnyTorqueTable3);

@@ -1,5 +1,5 @@
 #pragma once
-// Inputs and outputs of the model-level closure kernels (closures.md §9). A kernel is a small class
+// Inputs and outputs of the model-level closure kernels (docs/closures.md §9). A kernel is a small class
 // holding its parameters and the per-shape constants, with
 //     template <class T> Output<T> evaluate(const FluidProperties&, const ParticleState<T>&) const;
 // instantiated for double and for SIMD blocks (numeric.hpp, simd.hpp).

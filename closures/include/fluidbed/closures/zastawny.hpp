@@ -1,7 +1,7 @@
 #pragma once
 // Zastawny et al. (2012) functional form for the shape-induced lift and the pitching torque of an
 // isolated non-spherical particle, with the AR-4 spherocylinder coefficients of Mema & Padding
-// (2020) Table 3 (closures.md §5, §6; paper Eqs. 22-24, 27-29).
+// (2020) Table 3 (docs/closures.md §5, §6; paper Eqs. 22-24, 27-29).
 // Sources: M. Zastawny, G. Mallouppas, F. Zhao, B. van Wachem, IJMF 39 (2012) 227-239 (form);
 // Table 3 fitted to the DNS of Sanjeevi & Padding (2017) and Sanjeevi et al. (2018).
 //
@@ -10,9 +10,9 @@
 //
 // a = phi, the incidence angle in [0, 90 deg] (incidence.hpp); F_L [N], T [N m]. The sin and cos
 // exponents stay positive for Re >= 1e-10 with Table 3, so both vanish at 0 and 90 deg; the
-// direction vectors are zero there (closures.md §6). Validity [D]: the DNS behind Table 3 span
+// direction vectors are zero there (docs/closures.md §6). Validity [D]: the DNS behind Table 3 span
 // 0.1 <= Re <= 2000 (the raw data of SKPsanjeevi/lb3d reach Re 2000), AR-4 only.
-// Fit-quality caveats of closures.md §5 (as printed): the torque is about 1.4x above the raw DNS at
+// Fit-quality caveats of docs/closures.md §5 (as printed): the torque is about 1.4x above the raw DNS at
 // Re 300-1000, the lift 15-30 % above it, and the lift does not approach the Stokes-regime value.
 #include <array>
 #include <cmath>
