@@ -536,6 +536,15 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
   if (shape == "sphere" && d && length && *length != *d)
     errors.add(v.where("/particles/length") + ": a sphere's length is its diameter (" + number_text(mm(*d)) +
                " mm); got " + number_text(mm(*length)) + " mm; remove /particles/length");
+  // The void-fraction scheme fits the shape.
+  const json::json_pointer scheme_p("/fluid/void_fraction/scheme");
+  if (c.contains(scheme_p) && c.at(scheme_p).is_string()) {
+    const std::string scheme = c.at(scheme_p).get<std::string>();
+    if (scheme == "divided" && shape == "spherocylinder")
+      errors.add(v.where(scheme_p.to_string()) + ": 'divided' is for spheres; valid for spherocylinders: auto, satellite, centroid");
+    if (scheme == "satellite" && shape == "sphere")
+      errors.add(v.where(scheme_p.to_string()) + ": 'satellite' needs a rod axis; valid for spheres: auto, divided, centroid");
+  }
   // The particle fits in the column.
   if (d && c.contains("domain") && c["domain"].contains("size") && c["domain"]["size"].is_array() &&
       c["domain"]["size"].size() == 3) {
@@ -650,6 +659,9 @@ void check_models(json& c, const Validator& v, const ModelRegistry& registry, Er
   }
 }
 
+Case validated_case(json merged, const fs::path& file, Provenance prov, std::vector<fs::path> sources,
+                    const ModelRegistry* registry);
+
 }  // namespace
 
 Case load_case(const fs::path& file, const std::vector<std::string>& overrides, const ModelRegistry* registry) {
@@ -717,7 +729,25 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
     }
   }
   errors.throw_if_any();
+  return validated_case(std::move(merged), file, std::move(prov), std::move(sources), registry);
+}
 
+Case case_from_json(nlohmann::json document, const fs::path& name, const ModelRegistry* registry) {
+  if (document.is_object() && document.contains("extends"))
+    throw InputError(name.string() + ": /extends: a case given as JSON is the whole case; load a file to extend another");
+  Provenance prov;
+  json merged = json::object();
+  merge_tracked(merged, document, "", name.string(), prov);
+  return validated_case(std::move(merged), name, std::move(prov), {name}, registry);
+}
+
+namespace {
+
+//! Validates a merged case against the schema and its cross-key rules, fills the defaults, checks
+//! the hydrodynamic models: the one path by which every Case is made.
+Case validated_case(json merged, const fs::path& file, Provenance prov, std::vector<fs::path> sources,
+                    const ModelRegistry* registry) {
+  ErrorList errors;
   Validator validator(prov, file.string(), errors);
   validator.validate(merged, case_schema(), "");
   if (merged.is_object()) {
@@ -742,5 +772,7 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
   errors.throw_if_any();
   return Case(std::move(merged), file, std::move(prov), std::move(sources));
 }
+
+}  // namespace
 
 }  // namespace fluidbed

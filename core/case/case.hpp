@@ -70,6 +70,12 @@ class Case {
 Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
                const ModelRegistry* registry = nullptr);
 
+//! A case given as JSON rather than a file (tests, benchmarks, generated variants): validated,
+//! defaults filled and models checked exactly as load_case does; `name` stands for the file in
+//! messages and resolves relative paths. No `extends`: the document is the whole case.
+Case case_from_json(nlohmann::json document, const std::filesystem::path& name = "case.json",
+                    const ModelRegistry* registry = nullptr);
+
 //! The schema (core/case/schema.json), keys in file order.
 const nlohmann::ordered_json& case_schema();
 

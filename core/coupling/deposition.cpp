@@ -9,7 +9,6 @@
 #include <type_traits>
 
 #include "common/errors.hpp"
-#include "fluid/json_read.hpp"
 
 namespace fluidbed::coupling {
 namespace {
@@ -272,32 +271,21 @@ std::string to_string(VoidFractionScheme s) {
   return "?";
 }
 
-DepositionConfig DepositionConfig::from_case(const nlohmann::json& root, const Shape& shape, const std::string& where) {
-  namespace jr = fluid::json_read;
-  ErrorList errors;
-  DepositionConfig c;
-  const std::string scheme = jr::choice(root, "/fluid/void_fraction/scheme", "auto",
-                                        {"auto", "divided", "satellite", "centroid"}, errors, where);
-  c.eps_min = jr::number(root, "/fluid/void_fraction/minimum", 0.3, 0.0, 1.0, true, errors, where, true);
-  c.satellites = int(jr::integer(root, "/fluid/void_fraction/satellites", 8, 1, 1000, errors, where));
+DepositionConfig DepositionConfig::from_case(const Case& c, const Shape& shape) {
+  DepositionConfig d;
+  const std::string scheme = c.string("/fluid/void_fraction/scheme");
+  d.eps_min = c.number("/fluid/void_fraction/minimum");
+  d.satellites = static_cast<int>(c.integer("/fluid/void_fraction/satellites"));
+  // The schema's cross-key rules refuse a scheme that does not fit the shape.
   if (scheme == "auto")
-    c.scheme = shape.is_rod() ? VoidFractionScheme::satellite : VoidFractionScheme::divided;
+    d.scheme = shape.is_rod() ? VoidFractionScheme::satellite : VoidFractionScheme::divided;
   else if (scheme == "divided")
-    c.scheme = VoidFractionScheme::divided;
+    d.scheme = VoidFractionScheme::divided;
   else if (scheme == "satellite")
-    c.scheme = VoidFractionScheme::satellite;
+    d.scheme = VoidFractionScheme::satellite;
   else
-    c.scheme = VoidFractionScheme::centroid;
-  if (c.scheme == VoidFractionScheme::divided && shape.is_rod())
-    errors.add(where +
-               ": /fluid/void_fraction/scheme: 'divided' is for spheres; valid for spherocylinders: auto, satellite, "
-               "centroid");
-  if (c.scheme == VoidFractionScheme::satellite && !shape.is_rod())
-    errors.add(
-        where +
-        ": /fluid/void_fraction/scheme: 'satellite' needs a rod axis; valid for spheres: auto, divided, centroid");
-  errors.throw_if_any();
-  return c;
+    d.scheme = VoidFractionScheme::centroid;
+  return d;
 }
 
 Deposition::Deposition(const fluid::Grid& grid, const Shape& shape, const DepositionConfig& config)

@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "case/case.hpp"
 #include "common/vec3.hpp"
 #include "fluid/grid.hpp"
 #include "fluid/solver.hpp"
@@ -42,9 +43,9 @@ struct DepositionConfig {
   double eps_min = 0.3;  //!< /fluid/void_fraction/minimum
   int satellites = 8;    //!< /fluid/void_fraction/satellites (rods)
 
-  //! Reads /fluid/void_fraction/{scheme, minimum, satellites}; "auto" is divided for spheres and
-  //! satellite for spherocylinders. A scheme that does not fit the shape is an InputError.
-  static DepositionConfig from_case(const nlohmann::json& root, const Shape& shape, const std::string& where = "case");
+  //! /fluid/void_fraction/{scheme, minimum, satellites} of a validated case; "auto" is divided for
+  //! spheres and satellite for spherocylinders (the case refuses a scheme that does not fit).
+  static DepositionConfig from_case(const Case& c, const Shape& shape);
 };
 
 //! The cells a particle deposits into, with weights summing to 1 (folded, before clipping).

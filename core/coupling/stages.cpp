@@ -562,7 +562,7 @@ std::size_t IdRanks::rank(std::int64_t id) const {
 }
 
 Pipeline::Pipeline(const Case& c, ParticleStore& particles, Hydrodynamics models)
-    : fluid_config(fluid::FluidConfig::from_case(c.json(), c.file().string())),
+    : fluid_config(fluid::FluidConfig::from_case(c)),
       cfd_step(c.number("/time/cfd_step")),
       end_time(c.number("/time/end")),
       pressure_force(c.flag("/hydrodynamics/pressure_force")),
@@ -573,7 +573,7 @@ Pipeline::Pipeline(const Case& c, ParticleStore& particles, Hydrodynamics models
       particle_count(particles.size()),
       solver(fluid_config),
       deposition(solver.grid(), particles.shape,
-                 DepositionConfig::from_case(c.json(), particles.shape, c.file().string())),
+                 DepositionConfig::from_case(c, particles.shape)),
       interpolation(solver.grid(), fluid_config.walls, fluid_config.eps_min),
       closures(std::move(models), particles.shape, fluid_config.density, fluid_config.viscosity),
       ranks(particles.id) {

@@ -13,30 +13,27 @@
 #include "common/errors.hpp"
 #include "dem/engine.hpp"
 #include "dem/segments.hpp"
-#include "particles/json_reader.hpp"
 
 namespace fluidbed::dem {
 
-BedSpec BedSpec::from_case(const nlohmann::json& case_json) {
-  JsonReader in(case_json);
+BedSpec BedSpec::from_case(const Case& c) {
   BedSpec s;
   const std::string g = "/particles/initial/generate";
-  s.method = in.choice(g + "/method", s.method, {"auto", "lattice", "tilted_lattice", "random_batches"});
-  s.region_min = in.vec3(g + "/region_min", s.region_min);
-  s.region_max = in.vec3(g + "/region_max", s.region_max);
-  s.spacing = in.number(g + "/spacing", s.spacing, kPositive);
-  s.jitter = in.number(g + "/jitter", s.jitter, Range{0.0, 1.0});
-  s.tilt_deg = in.number(g + "/tilt_deg", s.tilt_deg, Range{0.0, 90.0});
-  s.batch_size = static_cast<int>(in.integer(g + "/batch_size", s.batch_size, Range{1.0, 1e9}));
-  s.batch_interval = in.number(g + "/batch_interval", s.batch_interval, kPositive);
-  s.initial_speed = in.number(g + "/initial_speed", s.initial_speed, kNonNegative);
-  if (in.has(g + "/settle_friction")) s.settle_friction = in.number(g + "/settle_friction", 0.0, kNonNegative);
-  s.max_speed = in.number(g + "/max_speed", s.max_speed, kPositive);
-  s.max_kinetic_energy = in.number(g + "/max_kinetic_energy", s.max_kinetic_energy, kPositive);
-  s.max_time = in.number(g + "/max_time", s.max_time, kPositive);
-  s.colour_by_height = in.choice(g + "/colour_by", "height", {"height", "none"}) == "height";
-  s.seed = static_cast<std::uint64_t>(in.integer("/seed", 1, Range{0.0, 9.007199254740991e15}));
-  in.errors().throw_if_any();
+  s.method = c.string(g + "/method");
+  if (c.has(g + "/region_min")) s.region_min = c.vec3(g + "/region_min");  // null: the column
+  if (c.has(g + "/region_max")) s.region_max = c.vec3(g + "/region_max");
+  if (c.has(g + "/spacing")) s.spacing = c.number(g + "/spacing");  // null: from the particle size
+  s.jitter = c.number(g + "/jitter");
+  s.tilt_deg = c.number(g + "/tilt_deg");
+  s.batch_size = static_cast<int>(c.integer(g + "/batch_size"));
+  s.batch_interval = c.number(g + "/batch_interval");
+  s.initial_speed = c.number(g + "/initial_speed");
+  s.settle_friction = c.number(g + "/settle_friction");  // the schema defaults it to /contact/friction
+  s.max_speed = c.number(g + "/max_speed");
+  s.max_kinetic_energy = c.number(g + "/max_kinetic_energy");
+  s.max_time = c.number(g + "/max_time");
+  s.colour_by_height = c.string(g + "/colour_by") == "height";
+  s.seed = static_cast<std::uint64_t>(c.integer("/seed"));
   return s;
 }
 

@@ -35,8 +35,8 @@ struct BedSpec {
   std::uint64_t seed = 1;             //!< /seed
   double check_interval = 0.01;       //!< how often the rest criteria are evaluated (not a case key)
 
-  //! Reads /particles/initial/generate/* and /seed. Throws InputError with every problem.
-  static BedSpec from_case(const nlohmann::json& case_json);
+  //! /particles/initial/generate/* and /seed of a validated case that has a generate block.
+  static BedSpec from_case(const Case& c);
   nlohmann::json to_json() const;
 };
 

@@ -6,7 +6,6 @@
 #include <numbers>
 
 #include "common/errors.hpp"
-#include "particles/json_reader.hpp"
 
 namespace fluidbed::dem {
 
@@ -19,30 +18,32 @@ std::string to_string(RollingModel model) {
   return "?";
 }
 
-Parameters Parameters::from_case(const nlohmann::json& case_json) {
-  JsonReader in(case_json);
+RollingModel rolling_model_of(const std::string& name) {
+  if (name == "epsd2") return RollingModel::epsd2;
+  if (name == "cdt") return RollingModel::cdt;
+  if (name == "none") return RollingModel::none;
+  throw InputError("/contact/rolling_model: unknown model '" + name + "'; valid: epsd2, cdt, none");
+}
+
+Parameters Parameters::from_case(const Case& c) {
   Parameters p;
-  p.dt = in.number("/time/dem_step", p.dt, kPositive);
-  p.gravity = in.vec3("/gravity", p.gravity);
-  p.domain = in.vec3("/domain/size", p.domain);
-  if (isfinite(p.domain) && !(p.domain.x > 0 && p.domain.y > 0 && p.domain.z > 0))
-    in.errors().add("/domain/size: every extent must be > 0 m");
-  auto& c = p.contact;
-  c.normal_stiffness = in.number("/contact/normal_stiffness", c.normal_stiffness, kPositive);
-  c.tangential_stiffness_ratio = in.number("/contact/tangential_stiffness_ratio", c.tangential_stiffness_ratio, kNonNegative);
-  c.restitution = in.number("/contact/restitution", c.restitution, Range{0.0, 1.0, true, false});
-  c.tangential_damping_ratio = in.number("/contact/tangential_damping_ratio", c.tangential_damping_ratio, kNonNegative);
-  c.friction = in.number("/contact/friction", c.friction, kNonNegative);
-  const std::string rolling = in.choice("/contact/rolling_model", "epsd2", {"epsd2", "cdt", "none"});
-  c.rolling_model = rolling == "cdt" ? RollingModel::cdt : rolling == "none" ? RollingModel::none : RollingModel::epsd2;
-  c.rolling_friction = in.number("/contact/rolling_friction", c.rolling_friction, kNonNegative);
-  c.skin = in.number("/contact/skin", c.skin, kPositive);
-  c.limit_normal_force = in.boolean("/contact/limit_normal_force", c.limit_normal_force);
-  c.wall_restitution = in.number("/contact/wall/restitution", c.restitution, Range{0.0, 1.0, true, false});
-  c.wall_friction = in.number("/contact/wall/friction", c.friction, kNonNegative);
-  c.wall_rolling_friction = in.number("/contact/wall/rolling_friction", c.rolling_friction, kNonNegative);
-  p.frozen = in.boolean("/particles/frozen", false);
-  in.errors().throw_if_any();
+  p.dt = c.number("/time/dem_step");
+  p.gravity = c.vec3("/gravity");
+  p.domain = c.vec3("/domain/size");
+  auto& k = p.contact;
+  k.normal_stiffness = c.number("/contact/normal_stiffness");
+  k.tangential_stiffness_ratio = c.number("/contact/tangential_stiffness_ratio");
+  k.restitution = c.number("/contact/restitution");
+  k.tangential_damping_ratio = c.number("/contact/tangential_damping_ratio");
+  k.friction = c.number("/contact/friction");
+  k.rolling_model = rolling_model_of(c.string("/contact/rolling_model"));
+  k.rolling_friction = c.number("/contact/rolling_friction");
+  k.skin = c.number("/contact/skin");
+  k.limit_normal_force = c.flag("/contact/limit_normal_force");
+  k.wall_restitution = c.number("/contact/wall/restitution");  // the schema defaults the wall to the particle values
+  k.wall_friction = c.number("/contact/wall/friction");
+  k.wall_rolling_friction = c.number("/contact/wall/rolling_friction");
+  p.frozen = c.flag("/particles/frozen");
   return p;
 }
 

@@ -7,9 +7,9 @@
 //   F_t = -k_t delta_t - gamma_t v_t, |F_t| <= mu |F_n|,  gamma_t = (gamma_t/gamma_n) gamma_n,
 //   EPSD2: k_r = k_t R*^2, |M_r| <= mu_r R* |F_n|;  CDT: |M_r| = mu_r k_n delta R*.
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <string>
 
+#include "case/case.hpp"
 #include "common/vec3.hpp"
 #include "particles/particle_store.hpp"
 
@@ -17,6 +17,7 @@ namespace fluidbed::dem {
 
 enum class RollingModel : std::int32_t { none = 0, epsd2 = 1, cdt = 2 };
 std::string to_string(RollingModel model);
+RollingModel rolling_model_of(const std::string& name);  //!< inverse of to_string; InputError if unknown
 
 struct ContactParameters {
   double normal_stiffness = 15000.0;            //!< k_n [N/m]
@@ -46,10 +47,9 @@ struct Parameters {
   //! The count used depends only on this, `threads` and the particle count (deterministic).
   int min_particles_per_thread = 1000;
 
-  //! Reads the keys of docs/case-layout.md from a case (absent keys take their documented
-  //! defaults; wall overrides default to the particle values). Throws InputError listing every
-  //! problem with its JSON pointer.
-  static Parameters from_case(const nlohmann::json& case_json);
+  //! The DEM keys of a validated case (the schema holds their defaults and ranges; the member
+  //! initialisers above equal the schema defaults, which tests/case checks).
+  static Parameters from_case(const Case& c);
 };
 
 //! Constants of one contact kind (particle-particle or particle-wall) for a given particle.

@@ -1,10 +1,11 @@
 #pragma once
 // Settings of the gas-phase solver, read from the case's /fluid block and /domain/size
-// (docs/case-layout.md; the case schema in core/case is the source of the defaults).
+// (docs/case-reference.md; the case schema core/case/schema.json is the one source of the
+// defaults and ranges).
 #include <array>
-#include <nlohmann/json.hpp>
 #include <string>
 
+#include "case/case.hpp"
 #include "common/vec3.hpp"
 
 namespace fluidbed::fluid {
@@ -39,10 +40,10 @@ struct FluidConfig {
   //! Superficial inlet velocity at time t with the linear ramp [m/s].
   double inlet_velocity(double t) const noexcept;
 
-  //! Reads /domain/size and /fluid from a case (defaults for absent keys). Every problem is
-  //! collected and thrown at once as InputError, each line "<where>: <pointer>: <what>".
-  //! `where` names the case file. /fluid absent or null is an error here (a DEM-only case).
-  static FluidConfig from_case(const nlohmann::json& root, const std::string& where = "case");
+  //! /domain/size and /fluid of a validated case (the schema holds the defaults and ranges; the
+  //! member initialisers above equal the schema defaults, which tests/case checks). /fluid absent
+  //! or null is an InputError here (a DEM-only case has no fluid solver).
+  static FluidConfig from_case(const Case& c);
 };
 
 }  // namespace fluidbed::fluid

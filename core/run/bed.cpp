@@ -38,12 +38,12 @@ void check_matches(const ParticleBlock& block, const ParticleStore& s, const std
 
 // Runs the generator of dem/bed.hpp with the case's contact law, the settled histories kept.
 InitialBed generate(const Case& c, int threads) {
-  const ParticleBlock block = read_particle_block(c.json());
+  const ParticleBlock block = read_particle_block(c);
   InitialBed bed;
   bed.particles = make_store(block.shape, block.density, block.count);
-  dem::Parameters params = dem::Parameters::from_case(c.json());
+  dem::Parameters params = dem::Parameters::from_case(c);
   params.threads = threads;
-  const dem::BedSpec spec = dem::BedSpec::from_case(c.json());
+  const dem::BedSpec spec = dem::BedSpec::from_case(c);
   spdlog::info("bed: generating {} x {} ({} method)", block.count, block.shape.describe(), spec.method);
   dem::ContactState contacts;
   const dem::BedReport report = dem::generate_bed(params, spec, bed.particles, &contacts);
@@ -57,7 +57,7 @@ InitialBed generate(const Case& c, int threads) {
 }  // namespace
 
 InitialBed initial_bed(const Case& c, int threads) {
-  const ParticleBlock block = read_particle_block(c.json());
+  const ParticleBlock block = read_particle_block(c);
   if (block.count == 0 && !c.has("/particles/initial")) {  // an empty column (fluid verification)
     InitialBed bed;
     bed.particles = make_store(block.shape, block.density, 0);
@@ -66,7 +66,7 @@ InitialBed initial_bed(const Case& c, int threads) {
   }
   if (c.has("/particles/initial/list")) {
     InitialBed bed;
-    bed.particles = store_from_case(c.json());
+    bed.particles = store_from_case(c);
     bed.provenance = {{"source", "list"}};
     return bed;
   }

@@ -380,7 +380,7 @@ class Simulation {
 
  private:
   static dem::Parameters make_params(const Case& c, int threads) {
-    dem::Parameters p = dem::Parameters::from_case(c.json());
+    dem::Parameters p = dem::Parameters::from_case(c);
     p.threads = threads;
     return p;
   }

@@ -1,4 +1,5 @@
-fluidbed_add_test_suite(case SOURCES test_case.cpp test_mema2020.cpp LIBRARIES fluidbed_case fluidbed_registry)
+fluidbed_add_test_suite(case SOURCES test_case.cpp test_mema2020.cpp test_module_defaults.cpp
+  LIBRARIES fluidbed_case fluidbed_registry fluidbed_dem fluidbed_fluid fluidbed_coupling)
 # The test plugins of tests/plugins (their folder is fixed, so the order of the suites does not matter),
 # and the standard models for the study's cases.
 target_compile_definitions(test_case PRIVATE FLUIDBED_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/lib")

@@ -395,17 +395,32 @@ TEST_CASE("A non-finite position is a RunError naming the particle", "[coupling]
   }
 }
 
+namespace {
+// A whole case of `shape` particles with the given /fluid/void_fraction block.
+nlohmann::json case_with_void_fraction(const std::string& shape, const nlohmann::json& void_fraction) {
+  nlohmann::json c = nlohmann::json::parse(R"({
+    "time": {"end": 1.0},
+    "particles": {"count": 0, "diameter": 0.003, "density": 1442},
+    "fluid": {"inlet": {"u_mf": 1.7, "u_over_umf": 2.0}}
+  })");
+  c["particles"]["shape"] = shape;
+  if (shape == "spherocylinder") c["particles"]["length"] = 0.012;
+  c["fluid"]["void_fraction"] = void_fraction;
+  return c;
+}
+}  // namespace
+
 TEST_CASE("The void-fraction scheme is read from the case and checked against the shape", "[coupling][config]") {
-  const auto root = nlohmann::json::parse(R"({"fluid": {"void_fraction": {"minimum": 0.35, "satellites": 6}}})");
-  const auto s = DepositionConfig::from_case(root, kSphere);
+  const auto given = nlohmann::json::parse(R"({"minimum": 0.35, "satellites": 6})");
+  const auto s = DepositionConfig::from_case(case_from_json(case_with_void_fraction("sphere", given)), kSphere);
   CHECK(s.scheme == VoidFractionScheme::divided);
   CHECK(s.eps_min == 0.35);
-  const auto r = DepositionConfig::from_case(root, kRod);
+  const auto r = DepositionConfig::from_case(case_from_json(case_with_void_fraction("spherocylinder", given)), kRod);
   CHECK(r.scheme == VoidFractionScheme::satellite);
   CHECK(r.satellites == 6);
-  const auto bad = nlohmann::json::parse(R"({"fluid": {"void_fraction": {"scheme": "divided"}}})");
-  CHECK_THROWS_WITH(DepositionConfig::from_case(bad, kRod, "ar4.json"),
+  const auto bad = case_with_void_fraction("spherocylinder", nlohmann::json::parse(R"({"scheme": "divided"})"));
+  CHECK_THROWS_WITH(case_from_json(bad, "ar4.json"),
                     Catch::Contains("ar4.json: /fluid/void_fraction/scheme: 'divided' is for spheres"));
-  const auto typo = nlohmann::json::parse(R"({"fluid": {"void_fraction": {"scheme": "satelite"}}})");
-  CHECK_THROWS_WITH(DepositionConfig::from_case(typo, kRod, "ar4.json"), Catch::Contains("did you mean 'satellite'?"));
+  const auto typo = case_with_void_fraction("spherocylinder", nlohmann::json::parse(R"({"scheme": "satelite"})"));
+  CHECK_THROWS_WITH(case_from_json(typo, "ar4.json"), Catch::Contains("did you mean 'satellite'?"));
 }

@@ -255,7 +255,7 @@ TEST_CASE("no particle leaves the column", "[dem][walls]") {
 }
 
 TEST_CASE("parameters and particles are read from a case, with errors that name the key", "[dem][case]") {
-  nlohmann::json c = {{"time", {{"dem_step", 2e-6}}},
+  nlohmann::json c = {{"time", {{"end", 1.0}, {"dem_step", 2e-6}}},
                       {"gravity", {0, 0, -9.81}},
                       {"particles",
                        {{"count", 2},
@@ -268,13 +268,14 @@ TEST_CASE("parameters and particles are read from a case, with errors that name 
                            {{{"position", {0.01, 0.01, 0.01}}, {"axis", {0, 0, 2}}},
                             {{"position", {0.05, 0.01, 0.01}}, {"velocity", {1, 0, 0}}}}}}}}},
                       {"contact", {{"rolling_model", "cdt"}, {"wall", {{"friction", 0.2}}}}}};
-  const Parameters p = Parameters::from_case(c);
+  const Case loaded = case_from_json(c);
+  const Parameters p = Parameters::from_case(loaded);
   CHECK(p.dt == 2e-6);
   CHECK(p.contact.rolling_model == RollingModel::cdt);
   CHECK(p.contact.wall_friction == 0.2);
   CHECK(p.contact.wall_restitution == 0.43);
   CHECK(p.contact.normal_stiffness == 15000.0);
-  const ParticleStore s = store_from_case(c);
+  const ParticleStore s = store_from_case(loaded);
   REQUIRE(s.size() == 2);
   CHECK(s.axis[0] == Vec3{0, 0, 1});
   CHECK(s.velocity[1] == Vec3{1, 0, 0});
@@ -282,18 +283,22 @@ TEST_CASE("parameters and particles are read from a case, with errors that name 
   CHECK(s.inertia_transverse == Approx(1.205e-9).epsilon(1e-3));
   CHECK(s.inertia_axial == Approx(1.216e-10).epsilon(1e-3));
 
+  // The case (its schema) reports every bad key at once, each line naming the file and the key.
   nlohmann::json bad = c;
   bad["contact"]["restitution"] = 1.5;
   bad["contact"]["rolling_model"] = "epsd";
   try {
-    (void)Parameters::from_case(bad);
+    (void)case_from_json(bad);
     FAIL("no InputError");
   } catch (const InputError& e) {
     REQUIRE(e.lines().size() == 2);
-    CHECK(e.lines()[0].find("/contact/restitution") == 0);
+    CHECK(e.lines()[0].find("case.json: /contact/restitution") == 0);
     CHECK(e.lines()[1].find("did you mean 'epsd2'") != std::string::npos);
   }
   bad = c;
   bad["particles"]["length"] = 2e-3;
-  CHECK_THROWS_WITH(store_from_case(bad), Catch::Contains("/particles/length"));
+  CHECK_THROWS_WITH(case_from_json(bad), Catch::Contains("/particles/length"));
+  bad = c;
+  bad["particles"]["initial"]["list"][0]["axis"] = {0, 0, 0};
+  CHECK_THROWS_WITH(store_from_case(case_from_json(bad)), Catch::Contains("/particles/initial/list/0/axis: must be a non-zero vector"));
 }

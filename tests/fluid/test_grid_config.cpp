@@ -1,5 +1,7 @@
 // Grid index helpers and reading the /fluid block of a case.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.hpp"
@@ -30,15 +32,27 @@ TEST_CASE("Grid spacing, lattices and cell index folding", "[fluid][grid]") {
   CHECK_THROWS_AS(Grid({10, 0, 70}, {0.15, 0.15, 1.05}), std::invalid_argument);
 }
 
-TEST_CASE("FluidConfig reads the case keys with their defaults", "[fluid][config]") {
-  const auto root = nlohmann::json::parse(R"({
+namespace {
+// A whole case (an empty column) around the given /fluid block.
+nlohmann::json column_with(const nlohmann::json& fluid) {
+  nlohmann::json c = nlohmann::json::parse(R"({
+    "time": {"end": 1.0},
     "domain": {"size": [0.15, 0.15, 1.05]},
-    "fluid": {"inlet": {"u_mf": 1.58, "u_over_umf": 2.0, "ramp_time": 0.2},
-              "walls": "no_slip", "convection": "minmod",
-              "void_fraction": {"minimum": 0.35, "time_derivative": "solids_continuity"},
-              "pressure": {"tolerance": 1e-9, "max_iterations": 50}, "max_cfl": 0.4}
+    "particles": {"count": 0, "shape": "sphere", "diameter": 0.005, "density": 1442}
   })");
-  const auto c = fluid::FluidConfig::from_case(root, "case.json");
+  c["fluid"] = fluid;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("FluidConfig reads the case keys with their defaults", "[fluid][config]") {
+  const auto root = column_with(nlohmann::json::parse(R"(
+    {"inlet": {"u_mf": 1.58, "u_over_umf": 2.0, "ramp_time": 0.2},
+     "walls": "no_slip", "convection": "minmod",
+     "void_fraction": {"minimum": 0.35, "time_derivative": "solids_continuity"},
+     "pressure": {"tolerance": 1e-9, "max_iterations": 50}, "max_cfl": 0.4}
+  )"));
+  const auto c = fluid::FluidConfig::from_case(case_from_json(root));
   CHECK(c.cells == std::array<int, 3>{10, 10, 70});
   CHECK(c.density == 1.2);
   CHECK(c.viscosity == 1.568e-5);
@@ -54,22 +68,30 @@ TEST_CASE("FluidConfig reads the case keys with their defaults", "[fluid][config
   CHECK(c.max_cfl == 0.4);
 }
 
-TEST_CASE("FluidConfig reports every bad key at once, with where and the choices", "[fluid][config]") {
-  const auto root = nlohmann::json::parse(R"({
-    "fluid": {"cells": [10, 0, 70], "walls": "noslip", "density": -1,
-              "inlet": {"u_over_umf": 2.0}}
-  })");
+TEST_CASE("FluidConfig's keys: every bad one reported at once, with where and the choices", "[fluid][config]") {
+  const auto root = column_with(nlohmann::json::parse(R"(
+    {"cells": [10, 0, 70], "walls": "noslip", "density": -1, "inlet": {"u_over_umf": 2.0}}
+  )"));
   try {
-    fluid::FluidConfig::from_case(root, "case.json");
+    (void)case_from_json(root);
     FAIL("no InputError");
   } catch (const InputError& e) {
+    std::string all;
+    for (const auto& line : e.lines()) all += line + "\n";
+    INFO(all);
     const auto& lines = e.lines();
     REQUIRE(lines.size() == 4);
-    CHECK(lines[0].find("case.json: /fluid/cells") == 0);
-    CHECK(lines[1].find("case.json: /fluid/density") == 0);
-    CHECK(lines[2] == "case.json: /fluid/inlet/u_mf: required number is missing");
-    CHECK(lines[3] ==
-          "case.json: /fluid/walls: unknown choice 'noslip' (did you mean 'no_slip'?); valid: free_slip, no_slip");
+    auto has = [&](const std::string& start) {
+      return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(start, 0) == 0; });
+    };
+    CHECK(has("case.json: /fluid/cells/1"));
+    CHECK(has("case.json: /fluid/density"));
+    CHECK(has("case.json: /fluid/inlet"));
+    CHECK(all.find("u_mf") != std::string::npos);
+    CHECK(all.find("case.json: /fluid/walls: ") != std::string::npos);
+    CHECK(all.find("did you mean 'no_slip'?") != std::string::npos);
+    CHECK(all.find("free_slip, no_slip") != std::string::npos);
   }
-  CHECK_THROWS_AS(fluid::FluidConfig::from_case(nlohmann::json::parse(R"({"fluid": null})")), InputError);
+  CHECK_THROWS_WITH(fluid::FluidConfig::from_case(case_from_json(column_with(nullptr))),
+                    Catch::Contains("/fluid: absent or null"));
 }
