@@ -1,6 +1,6 @@
 # The kernel, one static library per module; fluidbed::core links them all.
 # Include root is core/, so headers are included as "dem/contacts.hpp", "fluid/solver.hpp", ...
-set(FLUIDBED_CORE_MODULES common particles registry case dem fluid coupling io analysis run sweep)
+set(FLUIDBED_CORE_MODULES common particles registry case dem fluid pipeline coupling io analysis run sweep)
 
 add_library(fluidbed_core INTERFACE)
 add_library(fluidbed::core ALIAS fluidbed_core)

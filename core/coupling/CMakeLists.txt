@@ -3,4 +3,4 @@
 # (deposition -> fluid step -> interpolation -> closures, verification measures).
 fluidbed_add_core_module(coupling
   SOURCES deposition.cpp interpolation.cpp closure_evaluation.cpp stages.cpp verification.cpp
-  DEPENDS fluidbed_fluid fluidbed_registry fluidbed_case fluidbed_io fluidbed_particles fluidbed_common OpenMP::OpenMP_CXX)
+  DEPENDS fluidbed_pipeline fluidbed_fluid fluidbed_registry fluidbed_case fluidbed_io fluidbed_particles fluidbed_common OpenMP::OpenMP_CXX)

@@ -6,7 +6,7 @@
 
 #include "common/errors.hpp"
 #include "common/log.hpp"
-#include "coupling/pipeline.hpp"
+#include "coupling/coupling_parts.hpp"
 #include "io/hdf5.hpp"
 
 namespace fluidbed::coupling {
@@ -31,7 +31,7 @@ nlohmann::json vec_json(const Vec3& v) { return {v.x, v.y, v.z}; }
 //! the viscous stress (below 0.1 Pa over the half cell after the ramp at the study's rates),
 //!   -eps_0 G_in = K_0 w_in - S_0,z - f_0,z,
 //! gives the gradient there.
-double inlet_gradient(const Pipeline& p, int i, int j) {
+double inlet_gradient(const CouplingParts& p, int i, int j) {
   const fluid::Grid& g = p.solver.grid();
   const fluid::Exchange& ex = p.exchange;
   const std::size_t c = g.cell(i, j, 0);
@@ -46,7 +46,7 @@ double inlet_gradient(const Pipeline& p, int i, int j) {
 //! sum_f V (1 - eps_f) G_f over the gas momentum control volumes (eps_f the mean of the two
 //! cells, as in the gas) plus the inlet half cells: the particles get exactly the share of the
 //! pressure drop that the gas momentum leaves them (unclipped cells).
-void cell_pressure_gradient(const Pipeline& p, std::vector<Vec3>& out) {
+void cell_pressure_gradient(const CouplingParts& p, std::vector<Vec3>& out) {
   const fluid::Grid& g = p.solver.grid();
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const auto& gx = p.solver.pressure_gradient(0);
@@ -66,9 +66,9 @@ void cell_pressure_gradient(const Pipeline& p, std::vector<Vec3>& out) {
 
 // ------------------------------------------------------------------------------------ deposition
 
-class DepositionStage : public run::CouplingStage {
+class DepositionStage : public pipeline::CouplingStage {
  public:
-  explicit DepositionStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  explicit DepositionStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) {}
   std::string name() const override { return "deposition"; }
   std::string describe() const override {
     const auto& cfg = p_->deposition.config();
@@ -90,24 +90,24 @@ class DepositionStage : public run::CouplingStage {
     s.add_column("min_raw_fluid_fraction", "1", 1, "smallest cell eps before clipping, last deposit");
   }
   void sample_series(io::Series& s) const override {
-    s.set("clipped_volume", p_->deposit_stats.clipped_volume);
-    s.set("min_raw_fluid_fraction", p_->deposit_stats.min_raw_fluid_fraction);
+    s.set("clipped_volume", stats_.clipped_volume);
+    s.set("min_raw_fluid_fraction", stats_.min_raw_fluid_fraction);
   }
   void save(h5::Group& g) const override {
-    g.set_attribute("clipped_volume_total", p_->clipped_volume_total);
-    g.set_attribute("deposits", static_cast<std::int64_t>(p_->deposits));
+    g.set_attribute("clipped_volume_total", clipped_volume_total_);
+    g.set_attribute("deposits", static_cast<std::int64_t>(deposits_));
   }
   void load(const h5::Group& g) override {
-    p_->clipped_volume_total = g.double_attribute("clipped_volume_total");
-    p_->deposits = g.int_attribute("deposits");
+    clipped_volume_total_ = g.double_attribute("clipped_volume_total");
+    deposits_ = g.int_attribute("deposits");
   }
   nlohmann::json summary() const override {
     const double solid = p_->particle_volume * static_cast<double>(p_->particle_count);
     const double mean_fraction =
-        p_->deposits > 0 && solid > 0.0 ? p_->clipped_volume_total / static_cast<double>(p_->deposits) / solid : 0.0;
-    return {{"clipped_volume_total_m3", p_->clipped_volume_total},
+        deposits_ > 0 && solid > 0.0 ? clipped_volume_total_ / static_cast<double>(deposits_) / solid : 0.0;
+    return {{"clipped_volume_total_m3", clipped_volume_total_},
             {"clipped_volume_mean_fraction", mean_fraction},
-            {"min_raw_fluid_fraction_last", p_->deposit_stats.min_raw_fluid_fraction}};
+            {"min_raw_fluid_fraction_last", stats_.min_raw_fluid_fraction}};
   }
 
  private:
@@ -115,33 +115,39 @@ class DepositionStage : public run::CouplingStage {
     return p_->fluid_config.eps_time_derivative == fluid::EpsTimeDerivative::solids_continuity;
   }
   void deposit(const ParticleStore& s) {
-    Pipeline& p = *p_;
+    CouplingParts& p = *p_;
     const std::size_t n = s.size();
-    // The gas-side half of the drag leak: what the particles were given during the sub-cycle.
-    p.beta_uf_sum = ordered_sum<Vec3>(n, [&](std::size_t i) { return s.drag_beta[i] * s.fluid_velocity[i]; });
+    // The particles' side of the drag leak: what they were given during the sub-cycle.
+    p.handoff.particle_drag_sum =
+        ordered_sum<Vec3>(n, [&](std::size_t i) { return s.drag_beta[i] * s.fluid_velocity[i]; });
     Deposition::Request request;
     request.solids_flux = deposit_flux();
     if (p.has_lift()) {
       // The lift the particles felt, in the order the DEM left them in.
-      p.lift_for_deposit.resize(n);
+      const std::span<const Vec3> lift_by_rank = p.handoff.lift_by_rank;
+      lift_.resize(n);
 #pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
-        p.lift_for_deposit[i] = p.lift_by_rank[p.ranks.rank(s.id[i])];
-      request.lift = p.lift_for_deposit;
+      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) lift_[i] = lift_by_rank[p.ranks.rank(s.id[i])];
+      request.lift = lift_;
     }
-    p.deposit_stats = p.deposition.deposit(s, p.exchange, request);
-    p.clipped_volume_total += p.deposit_stats.clipped_volume;
-    ++p.deposits;
+    stats_ = p.deposition.deposit(s, p.exchange, request);
+    clipped_volume_total_ += stats_.clipped_volume;
+    ++deposits_;
     p.solver.set_exchange(p.exchange);
   }
-  std::shared_ptr<Pipeline> p_;
+  std::shared_ptr<CouplingParts> p_;
+  std::vector<Vec3> lift_;  //!< the closures' lift by rank, gathered into the current store order
+  DepositionStats stats_;   //!< of the last deposit
+  // accumulated over the run (checkpointed)
+  double clipped_volume_total_ = 0.0;  //!< [m^3]
+  std::int64_t deposits_ = 0;
 };
 
 // ------------------------------------------------------------------------------------ fluid
 
-class FluidStage : public run::CouplingStage {
+class FluidStage : public pipeline::CouplingStage {
  public:
-  explicit FluidStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  explicit FluidStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) { p_->handoff.pressure_drop = &pressure_drop_; }
   std::string name() const override { return "fluid"; }
   std::string describe() const override {
     const auto& c = p_->fluid_config;
@@ -153,36 +159,30 @@ class FluidStage : public run::CouplingStage {
   }
 
   void step(ParticleStore&, double t) override {
-    Pipeline& p = *p_;
+    CouplingParts& p = *p_;
     p.solver.step(p.cfd_step, t - p.cfd_step);
     const fluid::StepDiagnostics& d = p.solver.diagnostics();
-    ++p.fluid_steps;
-    p.pcg_iterations_sum += d.pcg_iterations;
-    p.pcg_iterations_max = std::max<std::int64_t>(p.pcg_iterations_max, d.pcg_iterations);
-    p.max_abs_mass_balance = std::max(p.max_abs_mass_balance, std::abs(d.mass_balance_error));
-    p.max_cfl = std::max(p.max_cfl, d.max_cfl);
-    p.inlet_pressure = plenum_pressure();
-    if (d.time > 0.5 * p.end_time) {  // DESIGN.md §5: the mean over the last half of the run
-      if (p.pressure_drop_steps == 0) p.pressure_drop_from = d.time;
-      p.pressure_drop_sum += p.inlet_pressure;
-      ++p.pressure_drop_steps;
-      p.pressure_drop_to = d.time;
-    }
-    // Drag leak of the implicit exchange (numerics.md §1.3): the particles saw beta_p u_f(x_p)^n,
-    // the gas K_c u_c^{n+1} with the same weights (the v_p parts cancel exactly).
+    ++fluid_steps_;
+    pcg_iterations_sum_ += d.pcg_iterations;
+    pcg_iterations_max_ = std::max<std::int64_t>(pcg_iterations_max_, d.pcg_iterations);
+    max_abs_mass_balance_ = std::max(max_abs_mass_balance_, std::abs(d.mass_balance_error));
+    max_cfl_ = std::max(max_cfl_, d.max_cfl);
+    inlet_pressure_ = plenum_pressure();
+    if (d.time > 0.5 * p.end_time) pressure_drop_.add(d.time, inlet_pressure_);  // DESIGN.md §5: the last half
+    // The gas side of the drag leak of the implicit exchange (numerics.md §1.3): the particles saw
+    // beta_p u_f(x_p)^n, the gas K_c u_c^{n+1} with the same weights (the v_p parts cancel exactly).
     const std::vector<Vec3> u = p.solver.cell_velocity();
     const double V = p.solver.grid().cell_volume();
     Vec3 gas;
     for (std::size_t c = 0; c < u.size(); ++c) gas += (V * p.exchange.K[c]) * u[c];
-    p.gas_drag_sum = gas;
-    p.drag_leak = p.beta_uf_sum - gas;
+    p.handoff.gas_drag_sum = gas;
   }
 
   //! Mean p' on the inlet plane z = 0 [Pa]: p'_0 - (dz/2) G_in per column of cells
   //! (inlet_gradient). A linear extrapolation of the bottom two rows misses the difference of the
   //! bottom row (the floor packs looser) and under-reads the bed weight by a few percent.
   double inlet_plane_pressure() const {
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     const fluid::Grid& g = p.solver.grid();
     double sum = 0.0;
     for (int j = 0; j < g.ny(); ++j)
@@ -197,7 +197,7 @@ class FluidStage : public run::CouplingStage {
   //! gas slows to U above the bed. Without it the drop reads low by rho U (U/eps_0 - U), 9 Pa
   //! (2.4 % of the weight) in a bed at 3 m/s with eps_0 = 0.57.
   double plenum_pressure() const {
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     const fluid::Grid& g = p.solver.grid();
     const double U = p.solver.diagnostics().inlet_velocity, rho = p.fluid_config.density;
     double sum = 0.0;
@@ -219,15 +219,10 @@ class FluidStage : public run::CouplingStage {
     s.add_column("mass_balance_error", "m^3/s", 1, "inflow - outflow - d/dt of the gas volume, last fluid step");
     s.add_column("max_continuity_residual", "1/s", 1, "max over cells, last fluid step");
     s.add_column("gas_exchange_force", "N", 3, "force of the particles on the gas over the momentum control volumes");
-    s.add_column("drag_leak", "N", 3,
-                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag (numerics.md 1.3)");
-    s.add_column("drag_leak_lag", "N", 3, "part of drag_leak from the one-step-old gas velocity: sum beta_p (u_f^n - u_f^{n+1})(x_p)");
-    s.add_column("drag_leak_transfer", "N", 3,
-                 "part of drag_leak from interpolation vs deposition: sum beta_p u_f^{n+1}(x_p) - sum_c V K_c u_c^{n+1}");
   }
   void sample_series(io::Series& s) const override {
     const fluid::StepDiagnostics& d = p_->solver.diagnostics();
-    s.set("pressure_drop", p_->inlet_pressure);
+    s.set("pressure_drop", inlet_pressure_);
     s.set("pressure_drop_inlet_plane", inlet_plane_pressure());
     s.set("pressure_drop_extrapolated", d.inlet_pressure);
     s.set("pressure_drop_bottom_row", d.pressure_drop);
@@ -237,9 +232,6 @@ class FluidStage : public run::CouplingStage {
     s.set("mass_balance_error", d.mass_balance_error);
     s.set("max_continuity_residual", d.max_continuity_residual);
     s.set("gas_exchange_force", d.exchange_force);
-    s.set("drag_leak", p_->drag_leak);
-    s.set("drag_leak_lag", p_->drag_leak_lag);
-    s.set("drag_leak_transfer", p_->drag_leak_transfer);
   }
 
   std::optional<io::FluidGrid> fluid_grid() const override {
@@ -264,20 +256,16 @@ class FluidStage : public run::CouplingStage {
       arrays.write_dataset<double>(name, {values.size()}, values, "");
       names.push_back(name);
     }
-    const Pipeline& p = *p_;
-    g.set_attribute("fluid_steps", static_cast<std::int64_t>(p.fluid_steps));
-    g.set_attribute("pcg_iterations_sum", p.pcg_iterations_sum);
-    g.set_attribute("pcg_iterations_max", static_cast<std::int64_t>(p.pcg_iterations_max));
-    g.set_attribute("max_abs_mass_balance", p.max_abs_mass_balance);
-    g.set_attribute("max_cfl", p.max_cfl);
-    g.set_attribute("inlet_pressure", p.inlet_pressure);
-    g.set_attribute("pressure_drop_sum", p.pressure_drop_sum);
-    g.set_attribute("pressure_drop_steps", static_cast<std::int64_t>(p.pressure_drop_steps));
-    g.set_attribute("pressure_drop_from", p.pressure_drop_from);
-    g.set_attribute("pressure_drop_to", p.pressure_drop_to);
-    g.set_attribute("drag_leak", std::vector<double>{p.drag_leak.x, p.drag_leak.y, p.drag_leak.z, p.drag_leak_lag.x,
-                                                     p.drag_leak_lag.y, p.drag_leak_lag.z, p.drag_leak_transfer.x,
-                                                     p.drag_leak_transfer.y, p.drag_leak_transfer.z});
+    g.set_attribute("fluid_steps", static_cast<std::int64_t>(fluid_steps_));
+    g.set_attribute("pcg_iterations_sum", pcg_iterations_sum_);
+    g.set_attribute("pcg_iterations_max", static_cast<std::int64_t>(pcg_iterations_max_));
+    g.set_attribute("max_abs_mass_balance", max_abs_mass_balance_);
+    g.set_attribute("max_cfl", max_cfl_);
+    g.set_attribute("inlet_pressure", inlet_pressure_);
+    g.set_attribute("pressure_drop_sum", pressure_drop_.sum);
+    g.set_attribute("pressure_drop_steps", static_cast<std::int64_t>(pressure_drop_.steps));
+    g.set_attribute("pressure_drop_from", pressure_drop_.from);
+    g.set_attribute("pressure_drop_to", pressure_drop_.to);
   }
   void load(const h5::Group& g) override {
     fluid::FluidState state;
@@ -286,69 +274,63 @@ class FluidStage : public run::CouplingStage {
     for (int a = 0; a < 3; ++a) state.cells[a] = static_cast<int>(cells[a]);
     const h5::Group arrays = g.open_group("state");
     for (const auto& name : arrays.children()) state.arrays.emplace_back(name, arrays.read_dataset<double>(name));
-    Pipeline& p = *p_;
-    p.solver.import_state(state);
-    p.fluid_steps = g.int_attribute("fluid_steps");
-    p.pcg_iterations_sum = g.double_attribute("pcg_iterations_sum");
-    p.pcg_iterations_max = g.int_attribute("pcg_iterations_max");
-    p.max_abs_mass_balance = g.double_attribute("max_abs_mass_balance");
-    p.max_cfl = g.double_attribute("max_cfl");
-    p.inlet_pressure = g.double_attribute("inlet_pressure");
-    p.pressure_drop_sum = g.double_attribute("pressure_drop_sum");
-    p.pressure_drop_steps = g.int_attribute("pressure_drop_steps");
-    p.pressure_drop_from = g.double_attribute("pressure_drop_from");
-    p.pressure_drop_to = g.double_attribute("pressure_drop_to");
-    const auto leak = g.doubles_attribute("drag_leak");
-    // 3 values: a checkpoint written before the leak was split (its parts restart at 0).
-    if (leak.size() != 3 && leak.size() != 9)
-      throw InputError("checkpoint: /stages/fluid: attribute drag_leak must have 3 or 9 values");
-    p.drag_leak = {leak[0], leak[1], leak[2]};
-    if (leak.size() == 9) {
-      p.drag_leak_lag = {leak[3], leak[4], leak[5]};
-      p.drag_leak_transfer = {leak[6], leak[7], leak[8]};
-    }
+    p_->solver.import_state(state);
+    fluid_steps_ = g.int_attribute("fluid_steps");
+    pcg_iterations_sum_ = g.double_attribute("pcg_iterations_sum");
+    pcg_iterations_max_ = g.int_attribute("pcg_iterations_max");
+    max_abs_mass_balance_ = g.double_attribute("max_abs_mass_balance");
+    max_cfl_ = g.double_attribute("max_cfl");
+    inlet_pressure_ = g.double_attribute("inlet_pressure");
+    pressure_drop_.sum = g.double_attribute("pressure_drop_sum");
+    pressure_drop_.steps = g.int_attribute("pressure_drop_steps");
+    pressure_drop_.from = g.double_attribute("pressure_drop_from");
+    pressure_drop_.to = g.double_attribute("pressure_drop_to");
   }
 
   nlohmann::json summary() const override {
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     nlohmann::json s;
     const double weight = p.bed_weight_pressure();
-    if (p.pressure_drop_steps > 0) {
-      const double mean = p.pressure_drop_sum / static_cast<double>(p.pressure_drop_steps);
-      s["mean_pressure_drop_pa"] = mean;
-      s["pressure_drop_over_bed_weight"] = weight > 0.0 ? nlohmann::json(mean / weight) : nlohmann::json(nullptr);
+    if (const auto mean = pressure_drop_.mean()) {
+      s["mean_pressure_drop_pa"] = *mean;
+      s["pressure_drop_over_bed_weight"] = weight > 0.0 ? nlohmann::json(*mean / weight) : nlohmann::json(nullptr);
     } else {
       s["mean_pressure_drop_pa"] = nullptr;  // the run has not reached its second half
       s["pressure_drop_over_bed_weight"] = nullptr;
     }
-    s["pressure_drop_averaging"] = {{"from_s", p.pressure_drop_from},
-                                    {"to_s", p.pressure_drop_to},
-                                    {"fluid_steps", p.pressure_drop_steps},
+    s["pressure_drop_averaging"] = {{"from_s", pressure_drop_.from},
+                                    {"to_s", pressure_drop_.to},
+                                    {"fluid_steps", pressure_drop_.steps},
                                     {"quantity",
                                      "mean p' in the plenum below the inlet (gas at the superficial velocity) minus p' at "
                                      "the outlet, every fluid step (docs/coupling.md)"}};
     s["bed_weight_pressure_pa"] = weight;
-    s["fluid_steps"] = p.fluid_steps;
-    s["pcg_iterations_mean"] = p.fluid_steps > 0 ? p.pcg_iterations_sum / static_cast<double>(p.fluid_steps) : 0.0;
-    s["pcg_iterations_max"] = p.pcg_iterations_max;
-    s["max_abs_mass_balance_error_m3_s"] = p.max_abs_mass_balance;
-    s["max_cfl"] = p.max_cfl;
+    s["fluid_steps"] = fluid_steps_;
+    s["pcg_iterations_mean"] = fluid_steps_ > 0 ? pcg_iterations_sum_ / static_cast<double>(fluid_steps_) : 0.0;
+    s["pcg_iterations_max"] = pcg_iterations_max_;
+    s["max_abs_mass_balance_error_m3_s"] = max_abs_mass_balance_;
+    s["max_cfl"] = max_cfl_;
     s["inlet_superficial_velocity_m_s"] = p.fluid_config.inlet_superficial_velocity();
-    s["drag_leak_n"] = vec_json(p.drag_leak);
-    s["drag_leak_lag_n"] = vec_json(p.drag_leak_lag);
-    s["drag_leak_transfer_n"] = vec_json(p.drag_leak_transfer);
     return s;
   }
 
  private:
-  std::shared_ptr<Pipeline> p_;
+  std::shared_ptr<CouplingParts> p_;
+  // accumulated over the run (checkpointed)
+  std::int64_t fluid_steps_ = 0;
+  double pcg_iterations_sum_ = 0.0;
+  std::int64_t pcg_iterations_max_ = 0;
+  double max_abs_mass_balance_ = 0.0;  //!< [m^3/s]
+  double max_cfl_ = 0.0;
+  double inlet_pressure_ = 0.0;  //!< plenum_pressure of the last fluid step [Pa]
+  PressureDropMean pressure_drop_;
 };
 
 // ------------------------------------------------------------------------------------ interpolation
 
-class InterpolationStage : public run::CouplingStage {
+class InterpolationStage : public pipeline::CouplingStage {
  public:
-  explicit InterpolationStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  explicit InterpolationStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) {}
   std::string name() const override { return "interpolation"; }
   std::string describe() const override {
     std::string what = "u_f";
@@ -360,36 +342,79 @@ class InterpolationStage : public run::CouplingStage {
   void initialise(ParticleStore& particles, double) override { interpolate(particles); }
   void step(ParticleStore& particles, double) override {
     interpolate(particles);
-    // Split of the drag leak (pipeline.hpp): beta is still the one of the sub-cycle just done and
-    // the particles have not moved since the deposition.
-    Pipeline& p = *p_;
+    // The drag leak of the implicit exchange (docs/numerics.md §1.3) and its split: beta is still
+    // the one of the sub-cycle just done and the particles have not moved since the deposition.
+    const StepHandoff& h = p_->handoff;
     const ParticleStore& s = particles;
     const Vec3 now = ordered_sum<Vec3>(s.size(), [&](std::size_t i) { return s.drag_beta[i] * s.fluid_velocity[i]; });
-    p.drag_leak_lag = p.beta_uf_sum - now;
-    p.drag_leak_transfer = now - p.gas_drag_sum;
+    leak_ = h.particle_drag_sum - h.gas_drag_sum;
+    leak_lag_ = h.particle_drag_sum - now;
+    leak_transfer_ = now - h.gas_drag_sum;
+  }
+
+  void declare_series(io::Series& s) const override {
+    s.add_column("drag_leak", "N", 3,
+                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag (numerics.md 1.3)");
+    s.add_column("drag_leak_lag", "N", 3, "part of drag_leak from the one-step-old gas velocity: sum beta_p (u_f^n - u_f^{n+1})(x_p)");
+    s.add_column("drag_leak_transfer", "N", 3,
+                 "part of drag_leak from interpolation vs deposition: sum beta_p u_f^{n+1}(x_p) - sum_c V K_c u_c^{n+1}");
+  }
+  void sample_series(io::Series& s) const override {
+    s.set("drag_leak", leak_);
+    s.set("drag_leak_lag", leak_lag_);
+    s.set("drag_leak_transfer", leak_transfer_);
+  }
+  void save(h5::Group& g) const override {
+    g.set_attribute("drag_leak", std::vector<double>{leak_.x, leak_.y, leak_.z, leak_lag_.x, leak_lag_.y, leak_lag_.z,
+                                                     leak_transfer_.x, leak_transfer_.y, leak_transfer_.z});
+  }
+  void load(const h5::Group& g) override {
+    // Checkpoints written before the stages owned their state keep the leak in /stages/fluid: it
+    // is set again by the next coupling step, before the next series sample.
+    if (!g.has_attribute("drag_leak")) return;
+    const auto leak = g.doubles_attribute("drag_leak");
+    if (leak.size() != 9) throw InputError("checkpoint: /stages/interpolation: attribute drag_leak must have 9 values");
+    leak_ = {leak[0], leak[1], leak[2]};
+    leak_lag_ = {leak[3], leak[4], leak[5]};
+    leak_transfer_ = {leak[6], leak[7], leak[8]};
+  }
+  nlohmann::json summary() const override {
+    return {{"drag_leak_n", vec_json(leak_)},
+            {"drag_leak_lag_n", vec_json(leak_lag_)},
+            {"drag_leak_transfer_n", vec_json(leak_transfer_)}};
   }
 
  private:
   void interpolate(ParticleStore& s) {
-    Pipeline& p = *p_;
+    CouplingParts& p = *p_;
     p.interpolation.update(p.solver);
     const std::size_t n = s.size();
     std::span<double> eps;
     if (p.closures.needs_fluid_fraction()) {
-      p.fluid_fraction.resize(n);
-      eps = p.fluid_fraction;
+      fluid_fraction_.resize(n);
+      eps = fluid_fraction_;
     }
     p.interpolation.interpolate(s, s.fluid_velocity, eps, {});
+    p.handoff.fluid_fraction = fluid_fraction_;
     if (p.pressure_force) {
       // The transpose of the deposition, not trilinear: the pressure force of model A is the
       // particles' share (1 - eps) of the pressure drop, and only the deposition's own weights
       // hand it over exactly (cell_pressure_gradient); CFDEM's gradPForce takes the cell value.
-      cell_pressure_gradient(p, p.cell_gradient);
-      p.pressure_gradient.resize(n);
-      p.deposition.gather_deposited(s, p.cell_gradient, p.pressure_gradient);  // unmoved since the deposition
+      cell_pressure_gradient(p, cell_gradient_);
+      pressure_gradient_.resize(n);
+      p.deposition.gather_deposited(s, cell_gradient_, pressure_gradient_);  // unmoved since the deposition
+      p.handoff.pressure_gradient = pressure_gradient_;
     }
   }
-  std::shared_ptr<Pipeline> p_;
+  std::shared_ptr<CouplingParts> p_;
+  std::vector<double> fluid_fraction_;    //!< eps at the particles (only when a closure needs it)
+  std::vector<Vec3> pressure_gradient_;   //!< G p' at the particles (only with the pressure force)
+  std::vector<Vec3> cell_gradient_;       //!< cell-centred G p' (cell_pressure_gradient)
+  //! drag_leak = lag + transfer: lag = sum_p beta_p (u_f^n - u_f^{n+1})(x_p), the gas velocity the
+  //! particles used being one fluid step old; transfer = sum_p beta_p u_f^{n+1}(x_p) - sum_c V K_c
+  //! u_c^{n+1}, trilinear interpolation from the face lattices not being the transpose of the
+  //! deposition weights times the cell-centred velocity [N]
+  Vec3 leak_, leak_lag_, leak_transfer_;
 };
 
 // ------------------------------------------------------------------------------------ closures
@@ -405,9 +430,13 @@ struct Totals {
   }
 };
 
-class ClosureStage : public run::CouplingStage {
+class ClosureStage : public pipeline::CouplingStage {
  public:
-  explicit ClosureStage(std::shared_ptr<Pipeline> p) : p_(std::move(p)) {}
+  explicit ClosureStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) {
+    if (p_->has_lift()) lift_by_rank_.assign(p_->particle_count, Vec3{});
+    p_->handoff.lift_by_rank = lift_by_rank_;
+    counts_before_.assign(2 * p_->closures.counts().size(), 0);
+  }
   std::string name() const override { return "closures"; }
   std::string describe() const override {
     std::string text = "closures: " + p_->closures.describe();
@@ -419,7 +448,7 @@ class ClosureStage : public run::CouplingStage {
   void step(ParticleStore& particles, double) override { evaluate(particles); }
 
   void declare_series(io::Series& s) const override {
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     s.add_column("drag_force", "N", 3, p.closures.has_drag() ? "sum of beta (u_f - v) over the particles" : "no drag model");
     s.add_column("lift_force", "N", 3, p.closures.has_lift() ? "" : "no lift model in this case");
     s.add_column("pressure_force", "N", 3,
@@ -427,56 +456,48 @@ class ClosureStage : public run::CouplingStage {
     s.add_column("hydro_torque", "N m", 3, p.closures.has_torque() ? "" : "no torque model in this case");
   }
   void sample_series(io::Series& s) const override {
-    s.set("drag_force", p_->drag_total);
-    s.set("lift_force", p_->lift_total);
-    s.set("pressure_force", p_->pressure_force_total);
-    s.set("hydro_torque", p_->torque_total);
+    s.set("drag_force", totals_.drag);
+    s.set("lift_force", totals_.lift);
+    s.set("pressure_force", totals_.pressure);
+    s.set("hydro_torque", totals_.torque);
   }
 
   void save(h5::Group& g) const override {
-    const Pipeline& p = *p_;
-    if (p.has_lift()) g.write_dataset<double>("lift_by_rank", {p.lift_by_rank.size(), 3}, h5::as_doubles(p.lift_by_rank), "N");
+    if (p_->has_lift()) g.write_dataset<double>("lift_by_rank", {lift_by_rank_.size(), 3}, h5::as_doubles(lift_by_rank_), "N");
     std::vector<std::int64_t> counts;
-    const auto now = p.closures.counts();
+    const auto now = p_->closures.counts();
     for (std::size_t m = 0; m < now.size(); ++m) {
-      counts.push_back(static_cast<std::int64_t>(p.counts_before[2 * m] + now[m].evaluated));
-      counts.push_back(static_cast<std::int64_t>(p.counts_before[2 * m + 1] + now[m].outside_validity));
+      counts.push_back(static_cast<std::int64_t>(counts_before_[2 * m] + now[m].evaluated));
+      counts.push_back(static_cast<std::int64_t>(counts_before_[2 * m + 1] + now[m].outside_validity));
     }
     g.set_attribute("model_counts", counts);
-    g.set_attribute("totals", std::vector<double>{p.drag_total.x, p.drag_total.y, p.drag_total.z, p.lift_total.x,
-                                                  p.lift_total.y, p.lift_total.z, p.pressure_force_total.x,
-                                                  p.pressure_force_total.y, p.pressure_force_total.z, p.torque_total.x,
-                                                  p.torque_total.y, p.torque_total.z});
+    const Totals& t = totals_;
+    g.set_attribute("totals", std::vector<double>{t.drag.x, t.drag.y, t.drag.z, t.lift.x, t.lift.y, t.lift.z, t.pressure.x,
+                                                  t.pressure.y, t.pressure.z, t.torque.x, t.torque.y, t.torque.z});
   }
   void load(const h5::Group& g) override {
-    Pipeline& p = *p_;
-    if (p.has_lift()) {
-      p.lift_by_rank = h5::to_vec3(g.read_dataset<double>("lift_by_rank"), "checkpoint: /stages/closures/lift_by_rank");
-      if (p.lift_by_rank.size() != p.ranks.size())
-        throw InputError("checkpoint: /stages/closures/lift_by_rank: " + std::to_string(p.lift_by_rank.size()) +
-                         " particles, the run has " + std::to_string(p.ranks.size()));
+    if (p_->has_lift()) {
+      lift_by_rank_ = h5::to_vec3(g.read_dataset<double>("lift_by_rank"), "checkpoint: /stages/closures/lift_by_rank");
+      if (lift_by_rank_.size() != p_->ranks.size())
+        throw InputError("checkpoint: /stages/closures/lift_by_rank: " + std::to_string(lift_by_rank_.size()) +
+                         " particles, the run has " + std::to_string(p_->ranks.size()));
+      p_->handoff.lift_by_rank = lift_by_rank_;
     }
     const auto counts = g.ints_attribute("model_counts");
-    if (counts.size() != p.counts_before.size())
+    if (counts.size() != counts_before_.size())
       throw InputError("checkpoint: /stages/closures: the models differ from the run's (" + std::to_string(counts.size() / 2) +
-                       " counted, " + std::to_string(p.counts_before.size() / 2) + " in the case)");
-    for (std::size_t k = 0; k < counts.size(); ++k) p.counts_before[k] = static_cast<std::uint64_t>(counts[k]);
+                       " counted, " + std::to_string(counts_before_.size() / 2) + " in the case)");
+    for (std::size_t k = 0; k < counts.size(); ++k) counts_before_[k] = static_cast<std::uint64_t>(counts[k]);
     const auto t = g.doubles_attribute("totals");
-    if (t.size() == 12) {
-      p.drag_total = {t[0], t[1], t[2]};
-      p.lift_total = {t[3], t[4], t[5]};
-      p.pressure_force_total = {t[6], t[7], t[8]};
-      p.torque_total = {t[9], t[10], t[11]};
-    }
+    if (t.size() == 12) totals_ = {{t[0], t[1], t[2]}, {t[3], t[4], t[5]}, {t[6], t[7], t[8]}, {t[9], t[10], t[11]}};
   }
 
   nlohmann::json summary() const override {
-    const Pipeline& p = *p_;
     nlohmann::json models = nlohmann::json::object();
-    const auto now = p.closures.counts();
+    const auto now = p_->closures.counts();
     for (std::size_t m = 0; m < now.size(); ++m) {
-      const std::uint64_t evaluated = p.counts_before[2 * m] + now[m].evaluated;
-      const std::uint64_t outside = p.counts_before[2 * m + 1] + now[m].outside_validity;
+      const std::uint64_t evaluated = counts_before_[2 * m] + now[m].evaluated;
+      const std::uint64_t outside = counts_before_[2 * m + 1] + now[m].outside_validity;
       models[now[m].family] = {{"model", now[m].name},
                                {"evaluated", evaluated},
                                {"outside_validity", outside},
@@ -484,18 +505,19 @@ class ClosureStage : public run::CouplingStage {
     }
     return {{"closure_validity", models},
             {"hydrodynamic_totals_n",
-             {{"drag", vec_json(p.drag_total)},
-              {"lift", vec_json(p.lift_total)},
-              {"pressure", vec_json(p.pressure_force_total)},
-              {"torque_n_m", vec_json(p.torque_total)}}}};
+             {{"drag", vec_json(totals_.drag)},
+              {"lift", vec_json(totals_.lift)},
+              {"pressure", vec_json(totals_.pressure)},
+              {"torque_n_m", vec_json(totals_.torque)}}}};
   }
 
  private:
   void evaluate(ParticleStore& s) {
-    Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     const std::size_t n = s.size();
-    if (p.has_lift()) p.lift_new.resize(n);
-    p.closures.evaluate(s, s.fluid_velocity, p.fluid_fraction, s.drag_beta, p.lift_new, s.hydro_torque);
+    if (p.has_lift()) lift_new_.resize(n);
+    p.closures.evaluate(s, s.fluid_velocity, p.handoff.fluid_fraction, s.drag_beta, lift_new_, s.hydro_torque);
+    const std::span<const Vec3> pressure_gradient = p.handoff.pressure_gradient;
     // Frozen explicit force for the next sub-cycle: lift + pressure gradient + buoyancy (model A).
     const bool lift = p.has_lift(), pressure = p.pressure_force;
     const double Vp = p.particle_volume;
@@ -507,16 +529,16 @@ class ClosureStage : public run::CouplingStage {
         s.drag_beta[i] = 0.0;
         s.hydro_torque[i] = {};
         s.hydro_force[i] = {};
-        if (lift) p.lift_by_rank[p.ranks.rank(s.id[i])] = {};
+        if (lift) lift_by_rank_[p.ranks.rank(s.id[i])] = {};
         return local;
       }
       if (lift) {
-        f = p.lift_new[i];
-        p.lift_by_rank[p.ranks.rank(s.id[i])] = f;
+        f = lift_new_[i];
+        lift_by_rank_[p.ranks.rank(s.id[i])] = f;
         local.lift = f;
       }
       if (pressure) {
-        const Vec3 fp = buoyancy - Vp * p.pressure_gradient[i];
+        const Vec3 fp = buoyancy - Vp * pressure_gradient[i];
         f += fp;
         local.pressure = fp;
       }
@@ -525,17 +547,19 @@ class ClosureStage : public run::CouplingStage {
       local.torque = s.hydro_torque[i];
       return local;
     });
-    p.drag_total = t.drag;
-    p.lift_total = t.lift;
-    p.pressure_force_total = t.pressure;
-    p.torque_total = t.torque;
+    totals_ = t;
   }
-  std::shared_ptr<Pipeline> p_;
+  std::shared_ptr<CouplingParts> p_;
+  std::vector<Vec3> lift_new_;      //!< output of the closures, store order
+  //! lift of the last evaluation by id rank (checkpointed; the next deposition reads it)
+  std::vector<Vec3> lift_by_rank_;
+  std::vector<std::uint64_t> counts_before_;  //!< evaluated / outside counts of earlier sessions, per model (2 each)
+  Totals totals_;  //!< on the particles, for the next sub-cycle (checkpointed)
 };
 
 }  // namespace
 
-// ------------------------------------------------------------------------------------ shared state
+// ------------------------------------------------------------------------------------ shared parts
 
 IdRanks::IdRanks(const std::vector<std::int64_t>& ids) : count_(ids.size()) {
   if (ids.empty()) return;
@@ -561,7 +585,7 @@ std::size_t IdRanks::rank(std::int64_t id) const {
   return static_cast<std::size_t>(std::lower_bound(sorted_.begin(), sorted_.end(), id) - sorted_.begin());
 }
 
-Pipeline::Pipeline(const Case& c, ParticleStore& particles, Hydrodynamics models)
+CouplingParts::CouplingParts(const Case& c, ParticleStore& particles, Hydrodynamics models)
     : fluid_config(fluid::FluidConfig::from_case(c)),
       cfd_step(c.number("/time/cfd_step")),
       end_time(c.number("/time/end")),
@@ -572,37 +596,34 @@ Pipeline::Pipeline(const Case& c, ParticleStore& particles, Hydrodynamics models
       total_mass(particles.mass * static_cast<double>(particles.size())),
       particle_count(particles.size()),
       solver(fluid_config),
-      deposition(solver.grid(), particles.shape,
-                 DepositionConfig::from_case(c, particles.shape)),
+      deposition(solver.grid(), particles.shape, DepositionConfig::from_case(c, particles.shape)),
       interpolation(solver.grid(), fluid_config.walls, fluid_config.eps_min),
       closures(std::move(models), particles.shape, fluid_config.density, fluid_config.viscosity),
-      ranks(particles.id) {
-  if (closures.has_lift()) lift_by_rank.assign(particles.size(), Vec3{});
-  counts_before.assign(2 * closures.counts().size(), 0);
-}
+      ranks(particles.id) {}
 
-double Pipeline::bed_weight_pressure() const {
+double CouplingParts::bed_weight_pressure() const {
   const double area = solver.grid().inlet_area();
   return area > 0.0 ? total_mass * norm(gravity) / area : 0.0;
 }
 
-std::vector<std::unique_ptr<run::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
+std::vector<std::unique_ptr<pipeline::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
                                                              const ModelRegistry& registry) {
-  std::vector<std::unique_ptr<run::CouplingStage>> stages;
+  std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
   if (!c.has("/fluid")) return stages;
   Hydrodynamics models = Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(particles.shape),
                                                   c.where("/hydrodynamics"));
   enable_hydrodynamics(particles);
-  auto pipeline = std::make_shared<Pipeline>(c, particles, std::move(models));
-  stages.push_back(std::make_unique<DepositionStage>(pipeline));
-  stages.push_back(std::make_unique<FluidStage>(pipeline));
-  stages.push_back(std::make_unique<InterpolationStage>(pipeline));
-  stages.push_back(std::make_unique<ClosureStage>(pipeline));
-  if (c.has("/verification/measure")) stages.push_back(make_verification_stage(c, pipeline, registry));
+  // The order of the coupling step; each stage reads from the handoff only what an earlier one set.
+  auto parts = std::make_shared<CouplingParts>(c, particles, std::move(models));
+  stages.push_back(std::make_unique<DepositionStage>(parts));
+  stages.push_back(std::make_unique<FluidStage>(parts));
+  stages.push_back(std::make_unique<InterpolationStage>(parts));
+  stages.push_back(std::make_unique<ClosureStage>(parts));
+  if (c.has("/verification/measure")) stages.push_back(make_verification_stage(c, parts, registry));
   return stages;
 }
 
-run::StageFactory stage_factory() {
+pipeline::StageFactory stage_factory() {
   return [](const Case& c, ParticleStore& particles) { return make_stages(c, particles, plugin_registry()); };
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The two-way coupling of a case with a fluid, as the run driver's coupling stages (run/stage.hpp;
+// The two-way coupling of a case with a fluid, as the run driver's coupling stages (pipeline/stage.hpp;
 // DESIGN.md §1; numerics.md §6). After each DEM sub-cycle of /time/cfd_step / /time/dem_step
 // steps, at t^{n+1}:
 //
@@ -26,17 +26,17 @@
 #include "case/case.hpp"
 #include "particles/particle_store.hpp"
 #include "registry/registry.hpp"
-#include "run/stage.hpp"
+#include "pipeline/stage.hpp"
 
 namespace fluidbed::coupling {
 
 //! The coupling stages of `c` (none for a DEM-only case, /fluid absent or null). Adds the
 //! hydrodynamic arrays to `particles`. Throws InputError for a bad /fluid, /hydrodynamics or
 //! /verification block (every problem at once where possible).
-std::vector<std::unique_ptr<run::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
+std::vector<std::unique_ptr<pipeline::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
                                                              const ModelRegistry& registry);
 
 //! make_stages with the process-wide plugin_registry(): the driver's default stage factory.
-run::StageFactory stage_factory();
+pipeline::StageFactory stage_factory();
 
 }  // namespace fluidbed::coupling

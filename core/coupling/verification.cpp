@@ -24,7 +24,7 @@
 #include <optional>
 
 #include "common/errors.hpp"
-#include "coupling/pipeline.hpp"
+#include "coupling/coupling_parts.hpp"
 #include "io/hdf5.hpp"
 
 namespace fluidbed::coupling {
@@ -44,9 +44,9 @@ double ergun_gradient(double eps, double U, double d, double rho, double mu) {
   return 150.0 * mu * U * s * s / (e3 * d * d) + 1.75 * rho * U * std::abs(U) * s / (e3 * d);
 }
 
-class VerificationStage : public run::CouplingStage {
+class VerificationStage : public pipeline::CouplingStage {
  public:
-  VerificationStage(const Case& c, std::shared_ptr<Pipeline> p, const ModelRegistry& registry) : p_(std::move(p)) {
+  VerificationStage(const Case& c, std::shared_ptr<CouplingParts> p, const ModelRegistry& registry) : p_(std::move(p)) {
     ErrorList errors;
     const std::string name = c.string("/verification/measure");
     const auto& names = measure_names();
@@ -73,7 +73,7 @@ class VerificationStage : public run::CouplingStage {
     };
     tolerance_ = number("tolerance", false);
     pressure_tolerance_ = number("pressure_tolerance_pa", false);
-    const Pipeline& pl = *p_;
+    const CouplingParts& pl = *p_;
     if (measure_ == Measure::terminal_velocity) {
       if (pl.particle_count != 1)
         errors.add(c.where("/particles/count") + ": the terminal_velocity measure needs exactly one particle, got " +
@@ -106,7 +106,7 @@ class VerificationStage : public run::CouplingStage {
   std::string describe() const override { return "verification: measures " + measure_names()[int(measure_)]; }
 
   void step(ParticleStore& particles, double t) override {
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     const fluid::Solver& s = p.solver;
     switch (measure_) {
       case Measure::uniform_flow: {
@@ -142,7 +142,7 @@ class VerificationStage : public run::CouplingStage {
         particle_velocity_ = particles.velocity[0];
         gas_at_particle_ = particles.fluid_velocity[0];
         fluid_fraction_at_particle_ =
-            p.fluid_fraction.empty() ? std::numeric_limits<double>::quiet_NaN() : p.fluid_fraction[0];
+            p.handoff.fluid_fraction.empty() ? std::numeric_limits<double>::quiet_NaN() : p.handoff.fluid_fraction[0];
         height_ = particles.position[0].z;
         inlet_ = s.diagnostics().inlet_velocity;
         if (!have_reference_ && t >= 0.9 * p.end_time) {
@@ -153,7 +153,7 @@ class VerificationStage : public run::CouplingStage {
         break;
       }
       case Measure::ergun:
-      case Measure::bed_weight: break;  // from the state at the end / the driver's accumulators
+      case Measure::bed_weight: break;  // from the state at the end / the fluid stage's mean
     }
   }
 
@@ -190,7 +190,7 @@ class VerificationStage : public run::CouplingStage {
       v["relative_error"] = err;
       if (tolerance_) passed = err <= *tolerance_;
     };
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     switch (measure_) {
       case Measure::uniform_flow:
       case Measure::rest: {
@@ -251,10 +251,9 @@ class VerificationStage : public run::CouplingStage {
       case Measure::bed_weight: {
         const double weight = p.bed_weight_pressure();
         s["bed_weight_expected_pa"] = weight;
-        if (p.pressure_drop_steps > 0) {
-          const double mean = p.pressure_drop_sum / static_cast<double>(p.pressure_drop_steps);
-          s["bed_weight_measured_pa"] = mean;
-          relative_check(mean, weight);
+        if (const auto mean = p.handoff.pressure_drop->mean()) {  // the fluid stage's mean
+          s["bed_weight_measured_pa"] = *mean;
+          relative_check(*mean, weight);
         }
         break;
       }
@@ -268,7 +267,7 @@ class VerificationStage : public run::CouplingStage {
   //! Root of beta(w) w = (m - rho_f V_p) |g| with the case's drag model for an isolated particle
   //! (eps = 1, slip along +z), by bisection (beta w increases with w).
   double expected_terminal_velocity(const Case& c, const ModelRegistry& registry) const {
-    const Pipeline& p = *p_;
+    const CouplingParts& p = *p_;
     const Shape shape = p.shape;
     Hydrodynamics h = Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(shape), c.where("/hydrodynamics"));
     const double mass = p.total_mass;  // one particle
@@ -293,7 +292,7 @@ class VerificationStage : public run::CouplingStage {
     return 0.5 * (lo + hi);
   }
 
-  std::shared_ptr<Pipeline> p_;
+  std::shared_ptr<CouplingParts> p_;
   Measure measure_ = Measure::rest;
   std::optional<double> tolerance_, pressure_tolerance_;
   double zone_[2] = {0.0, 0.0};
@@ -309,9 +308,9 @@ class VerificationStage : public run::CouplingStage {
 
 }  // namespace
 
-std::unique_ptr<run::CouplingStage> make_verification_stage(const Case& c, std::shared_ptr<Pipeline> pipeline,
-                                                            const ModelRegistry& registry) {
-  return std::make_unique<VerificationStage>(c, std::move(pipeline), registry);
+std::unique_ptr<pipeline::CouplingStage> make_verification_stage(const Case& c, std::shared_ptr<CouplingParts> parts,
+                                                                 const ModelRegistry& registry) {
+  return std::make_unique<VerificationStage>(c, std::move(parts), registry);
 }
 
 }  // namespace fluidbed::coupling

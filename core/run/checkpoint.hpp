@@ -9,7 +9,7 @@
 //                  walls/{id, wall, cap, shear, roll}, ids, force, torque
 //   /series        the time series so far (io::Series layout)
 //   /output        particle_times, fluid_times: the snapshots written so far
-//   /stages/<name> state of each coupling stage (run/stage.hpp), written by the stage, random
+//   /stages/<name> state of each coupling stage (pipeline/stage.hpp), written by the stage, random
 //                  generators included (the DEM-only pipeline draws no random numbers after the bed)
 #include <cstdint>
 #include <filesystem>

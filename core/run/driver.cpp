@@ -233,7 +233,7 @@ class Dem {
 class Simulation {
  public:
   Simulation(const Case& c, io::ResultsFolder& out, ParticleStore store,
-             std::vector<std::unique_ptr<CouplingStage>> stages, int threads, bool terminal,
+             std::vector<std::unique_ptr<pipeline::CouplingStage>> stages, int threads, bool terminal,
              const std::optional<dem::ContactState>& settled = std::nullopt)
       : case_(c),
         out_(out),
@@ -562,7 +562,7 @@ class Simulation {
   int threads_;
   bool terminal_;
   ParticleStore store_;
-  std::vector<std::unique_ptr<CouplingStage>> stages_;  // made before the engine: they may add hydrodynamic arrays
+  std::vector<std::unique_ptr<pipeline::CouplingStage>> stages_;  // made before the engine: they may add hydrodynamic arrays
   Schedule schedule_;
   std::vector<double> stage_time_;  // wall time of each coupling stage, this session
   dem::Parameters params_;
@@ -585,7 +585,7 @@ nlohmann::json case_for_folder(const Case& c) {
 }
 
 io::ResultsHeader make_header(const Case& c, const ParticleStore& store,
-                              const std::vector<std::unique_ptr<CouplingStage>>& stages) {
+                              const std::vector<std::unique_ptr<pipeline::CouplingStage>>& stages) {
   io::ResultsHeader h;
   h.case_json = case_for_folder(c);
   h.shape = store.shape;
@@ -646,7 +646,7 @@ RunResult run_case(const RunOptions& options) {
   // Everything that can be checked is checked before the first file is written; the models are
   // checked against the plugin registry (names, parameters, the shape they accept).
   const Case c = load_case(options.case_file, options.overrides, &plugin_registry());
-  const StageFactory make_stages = options.stages ? options.stages : coupling::stage_factory();
+  const pipeline::StageFactory make_stages = options.stages ? options.stages : coupling::stage_factory();
   make_schedule(c, false);
   const int threads = choose_threads(options.threads);
   const std::filesystem::path dir = options.out.value_or(default_results_dir(options.case_file));
@@ -656,7 +656,7 @@ RunResult run_case(const RunOptions& options) {
   spdlog::info("fluidbed run {} -> {}", options.case_file.string(), dir.string());
   omp_set_num_threads(threads);
   InitialBed bed = initial_bed(c, threads);
-  std::vector<std::unique_ptr<CouplingStage>> stages = make_stages(c, bed.particles);
+  std::vector<std::unique_ptr<pipeline::CouplingStage>> stages = make_stages(c, bed.particles);
   if (stages.empty()) require_dem_only(c);
 
   io::ResultsFolder out(dir, make_header(c, bed.particles, stages));
@@ -684,7 +684,7 @@ RunResult run_case(const RunOptions& options) {
 
 RunResult resume_run(const std::filesystem::path& dir, std::optional<int> threads_requested,
                      const std::vector<std::string>& command_line, std::optional<bool> progress_on_terminal,
-                     const StageFactory& stage_factory, std::optional<double> new_end) {
+                     const pipeline::StageFactory& stage_factory, std::optional<double> new_end) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir.string() + ": no such results folder");
   const nlohmann::json previous = io::read_summary(dir);
@@ -714,7 +714,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
     merged["time"]["end"] = *new_end;
   }
   const Case c(merged, dir / io::names::case_json, {}, {dir / io::names::case_json});
-  const StageFactory make_stages = stage_factory ? stage_factory : coupling::stage_factory();
+  const pipeline::StageFactory make_stages = stage_factory ? stage_factory : coupling::stage_factory();
   nlohmann::json manifest;
   try {
     manifest = nlohmann::json::parse(read_text_file(dir / io::names::manifest));
@@ -734,7 +734,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
                  threads, recorded);
   omp_set_num_threads(threads);
 
-  std::vector<std::unique_ptr<CouplingStage>> stages;
+  std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
   ParticleStore particles = cp.particles;
   stages = make_stages(c, particles);
   if (stages.empty()) require_dem_only(c);

@@ -2,7 +2,7 @@
 // The simulation driver behind `fluidbed run` (DESIGN.md §1, §4, §5).
 //
 // It assembles the per-step pipeline from the case and logs it at start: the DEM engine (sphere
-// or rod kernels, rolling model, threads); the coupling stages (run/stage.hpp: deposition, fluid
+// or rod kernels, rolling model, threads); the coupling stages (pipeline/stage.hpp: deposition, fluid
 // step, interpolation, closures) once per /time/cfd_step only when a stage factory makes them;
 // the series analysis (mixing entropy
 // and Lacey index only when /analysis/mixing is not null, orientation only for rods). It runs the
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "run/stage.hpp"
+#include "pipeline/stage.hpp"
 
 namespace fluidbed::run {
 
@@ -33,7 +33,7 @@ struct RunOptions {
   std::optional<bool> progress_on_terminal;     //!< default: whether stderr is a terminal
   //! Builds the coupling stages. Empty: the standard coupling (coupling/stages.hpp), which makes
   //! none for a DEM-only case. A factory that makes no stage for a case with /fluid: refused.
-  StageFactory stages;
+  pipeline::StageFactory stages;
 };
 
 struct RunResult {
@@ -51,7 +51,7 @@ RunResult run_case(const RunOptions& options);
 //! bit-identical to an uninterrupted run to T when the old end is a multiple of the checkpoint interval.
 RunResult resume_run(const std::filesystem::path& dir, std::optional<int> threads,
                      const std::vector<std::string>& command_line, std::optional<bool> progress_on_terminal = {},
-                     const StageFactory& stages = {}, std::optional<double> new_end = {});
+                     const pipeline::StageFactory& stages = {}, std::optional<double> new_end = {});
 
 //! The default results folder of a case: runs/<case file name without .json> in the working folder.
 std::filesystem::path default_results_dir(const std::filesystem::path& case_file);

@@ -19,7 +19,7 @@ using Json = nlohmann::json;
 //! Runs `case_file` with `overrides` into `out` on `threads` threads, no progress line.
 inline Json run_coupled(const std::filesystem::path& case_file, const std::filesystem::path& out,
                         const std::vector<std::string>& overrides = {}, int threads = 1,
-                        run::StageFactory stages = {}) {
+                        pipeline::StageFactory stages = {}) {
   run::RunOptions o;
   o.case_file = case_file;
   o.out = out;

@@ -40,7 +40,7 @@ bool mentions(const std::vector<std::string>& lines, const std::string& stage, c
 }
 
 // Throws at a given coupling step: a run that dies after a checkpoint.
-class Crash : public run::CouplingStage {
+class Crash : public pipeline::CouplingStage {
  public:
   explicit Crash(std::int64_t at) : at_(at) {}
   std::string name() const override { return "crash"; }
@@ -55,7 +55,7 @@ class Crash : public run::CouplingStage {
   std::int64_t at_, calls_ = 0;
 };
 
-run::StageFactory coupling_with_crash(std::int64_t at) {
+pipeline::StageFactory coupling_with_crash(std::int64_t at) {
   return [at](const Case& c, ParticleStore& p) {
     auto stages = coupling::make_stages(c, p, plugin_registry());
     stages.push_back(std::make_unique<Crash>(at));

@@ -1,4 +1,4 @@
-// The driver's coupling-stage hooks (run/stage.hpp) with a test stage, in process: one call per
+// The driver's coupling-stage hooks (pipeline/stage.hpp) with a test stage, in process: one call per
 // coupling step, series columns, fluid snapshots, summary keys, and checkpoint state that a
 // resumed run continues bit-identically.
 #include <catch2/catch.hpp>
@@ -25,7 +25,7 @@ namespace {
 
 // Pushes every particle up with a fraction of its weight that a random sequence redraws at each
 // coupling step, and reports a "fluid" whose fields follow that sequence.
-class Updraft : public run::CouplingStage {
+class Updraft : public pipeline::CouplingStage {
  public:
   Updraft(ParticleStore& particles, const Vec3& domain, std::int64_t crash_at)
       : domain_(domain), weight_(particles.mass * 9.81), crash_at_(crash_at) {
@@ -89,15 +89,15 @@ class Updraft : public run::CouplingStage {
   double fraction_ = 0.5;
 };
 
-run::StageFactory updraft(std::int64_t crash_at = -1) {
+pipeline::StageFactory updraft(std::int64_t crash_at = -1) {
   return [crash_at](const Case& c, ParticleStore& p) {
-    std::vector<std::unique_ptr<run::CouplingStage>> stages;
+    std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
     stages.push_back(std::make_unique<Updraft>(p, c.vec3("/domain/size"), crash_at));
     return stages;
   };
 }
 
-run::RunOptions options(const fs::path& case_file, const fs::path& out, run::StageFactory stages) {
+run::RunOptions options(const fs::path& case_file, const fs::path& out, pipeline::StageFactory stages) {
   run::RunOptions o;
   o.case_file = case_file;
   o.out = out;

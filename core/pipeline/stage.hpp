@@ -1,10 +1,12 @@
 #pragma once
-// Pipeline stages that run once per coupling step, after the DEM sub-cycle: the place of the
-// fluid and coupling stages (DESIGN.md §1: deposit void fraction and exchange terms -> fluid step
-// -> interpolate -> closures, numerics.md §6). The driver owns the time loop, the outputs and the
+// The stage interface of the run pipeline (the sequence of stages that run once per coupling
+// step, after the DEM sub-cycle): the place of the fluid and coupling stages (DESIGN.md §1:
+// deposit void fraction and exchange terms -> fluid step -> interpolate -> closures, numerics.md
+// §6). The driver owns the time loop, the outputs and the
 // checkpoints; a stage brings its work, its series columns, its fluid snapshots, its checkpoint
 // state and its summary keys. A case whose factory makes no stage is DEM-only and runs no
-// coupling step at all.
+// coupling step at all. This header sits below both core/run (which runs the stages) and
+// core/coupling (which makes them), so that neither includes the other's headers.
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -18,7 +20,7 @@
 #include "io/results.hpp"
 #include "particles/particle_store.hpp"
 
-namespace fluidbed::run {
+namespace fluidbed::pipeline {
 
 class CouplingStage {
  public:
@@ -60,4 +62,4 @@ class CouplingStage {
 using StageFactory =
     std::function<std::vector<std::unique_ptr<CouplingStage>>(const Case& c, ParticleStore& particles)>;
 
-}  // namespace fluidbed::run
+}  // namespace fluidbed::pipeline
