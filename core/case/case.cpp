@@ -647,14 +647,14 @@ void check_models(json& c, const Validator& v, const ModelRegistry& registry, Er
       for (const auto& line : e.lines()) errors.add(line + " (particles: " + shape_label(*shape) + ")");
     }
   }
-  // closures.md §9: the MP lift uses the MP drag's Table 2 coefficients; different overrides are suspicious.
+  // docs/closures.md §9: the MP lift uses the MP drag's Table 2 coefficients; different overrides are suspicious.
   if (h.contains("drag") && h.contains("lift") && h["drag"].is_object() && h["lift"].is_object() &&
       h["drag"].value("model", "") == "sanjeevi_padding_mp" && h["lift"].value("model", "") == "sanjeevi_padding_mp") {
     const json dc = h["drag"].contains("params") ? h["drag"]["params"].value("coefficients", json::object()) : json::object();
     const json lc = h["lift"].contains("params") ? h["lift"]["params"].value("coefficients", json::object()) : json::object();
     if (dc != lc)
       spdlog::warn("{}: the MP drag and the MP lift have different coefficient overrides; the MP lift is derived from the "
-                   "drag's Table 2 fit (closures.md §9)",
+                   "drag's Table 2 fit (docs/closures.md §9)",
                    v.where("/hydrodynamics/lift/params/coefficients"));
   }
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Case files (DESIGN.md §3): loading, `extends` chains (RFC 7386 merge patches), --set overrides,
+// Case files (docs/design.md §3): loading, `extends` chains (RFC 7386 merge patches), --set overrides,
 // and validation against the one schema (core/case/schema.json, embedded at build time), which
 // also fills the defaults and generates the key reference (docs/case-reference.md).
 //

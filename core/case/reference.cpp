@@ -87,7 +87,7 @@ std::string case_reference_markdown() {
       << "<!-- Generated from core/case/schema.json by `fluidbed check --print-reference`; do not edit by hand. -->\n\n"
       << schema.value("doc", "") << "\n\n"
       << "Every key of a case file, as the validator reads it: type, default, units, allowed values. Keys marked "
-         "*fixed* are addressed by pointer from sweeps and scripts (DESIGN.md §3) and never move. `/a/*/b` is key `b` "
+         "*fixed* are addressed by pointer from sweeps and scripts (docs/design.md §3) and never move. `/a/*/b` is key `b` "
          "of every element of the array `/a`. A default written `= /x/y` is the value of that key. Unknown keys are "
          "errors. `fluidbed check CASE.json --print-merged` prints a case with every default filled in.\n\n"
       << "| pointer | type | default | units | allowed | meaning |\n"

@@ -1,5 +1,5 @@
 #pragma once
-// Error types of the kernel. The command line maps them to exit codes (DESIGN.md §4):
+// Error types of the kernel. The command line maps them to exit codes (docs/design.md §4):
 //   InputError -> 2 (bad usage, case, plugin), RunError -> 1 (a failure while running).
 // A message is one line: where, what, and the valid choices or a hint.
 #include <stdexcept>

@@ -1,6 +1,6 @@
 #pragma once
 // Logging for the kernel and the command: spdlog, every line on stderr (stdout carries only what a
-// command was asked for, DESIGN.md §4). Plugins log through the host callback, which lands here.
+// command was asked for, docs/design.md §4). Plugins log through the host callback, which lands here.
 #include <spdlog/spdlog.h>
 
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// The closures of a case evaluated once per fluid step for every particle (DESIGN.md §1, §2;
-// numerics.md §6 step 4; closures.md §9): one batched call per family and chunk of particles,
+// The closures of a case evaluated once per fluid step for every particle (docs/design.md §1, §2;
+// docs/numerics.md §6 step 4; docs/closures.md §9): one batched call per family and chunk of particles,
 // never one call per particle across the plugin boundary.
 //
 //   drag    beta_p [kg/s] through DragModel (an isolated-particle law times its voidage model),
@@ -15,7 +15,7 @@
 //
 // Chunks have a fixed size, independent of the thread count, and each particle's outputs depend
 // only on its own inputs, so the results are bit-identical for any number of threads.
-// Inputs outside a model's fitted range are counted by the plugins (closures.md §9); the counts
+// Inputs outside a model's fitted range are counted by the plugins (docs/closures.md §9); the counts
 // are kept per model instance (registry.hpp) and reported by the coupling at the end of a run.
 #include <cstdint>
 #include <span>

@@ -19,7 +19,7 @@ constexpr int record_length(bool flux, bool lift) { return 5 + (flux ? 3 : 0) + 
 constexpr int lift_offset(bool flux) { return flux ? 8 : 5; }
 
 // ---------------------------------------------------------------------------------------------
-// Divided scheme (numerics.md §2): 29 equal parts. Shell radii = volume centroids of the shells
+// Divided scheme (docs/numerics.md §2): 29 equal parts. Shell radii = volume centroids of the shells
 // between (1/29)^(1/3) R, (15/29)^(1/3) R and R: r_c = 3/4 (rb^4 - ra^4)/(rb^3 - ra^3).
 double shell_centroid(double ra, double rb) {
   return 0.75 * (std::pow(rb, 4) - std::pow(ra, 4)) / (std::pow(rb, 3) - std::pow(ra, 3));
@@ -53,7 +53,7 @@ std::vector<std::pair<Vec3, double>> divided_points(double R) {
   return pts;
 }
 
-// Satellite scheme (numerics.md §2): n equal-length slices of the axis s in [-L/2, L/2] of a
+// Satellite scheme (docs/numerics.md §2): n equal-length slices of the axis s in [-L/2, L/2] of a
 // spherocylinder (radius R, cylinder length h); each slice weighted by its exact volume
 // int A(s) ds / V and placed at its volume centroid int s A ds / int A ds, with
 // A = pi R^2 on the cylinder and pi (R^2 - (|s| - h/2)^2) on the caps.

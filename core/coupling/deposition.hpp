@@ -1,15 +1,15 @@
 #pragma once
 // Particle -> grid: the void fraction and the momentum-exchange terms of one fluid step
-// (numerics.md §1.3, §2, §3; paper Eq. 8), all with the SAME per-particle cell weights w_pc:
+// (docs/numerics.md §1.3, §2, §3; paper Eq. 8), all with the SAME per-particle cell weights w_pc:
 //   eps_c  = 1 - sum_p w_pc V_p / V_c                clipped at eps_min (clipped volume reported)
 //   K_c    = sum_p w_pc beta_p / V_c                 [kg m^-3 s^-1]  implicit drag
 //   S_c    = sum_p w_pc beta_p v_p / V_c             [N m^-3]        explicit drag part
 //   f_c    = -sum_p w_pc F_L,p / V_c                 [N m^-3]        lift (explicit)
 //   J_c    = sum_p w_pc V_p v_p / V_c                [m/s]           solids volume flux (1-eps) u_s
 // so that sum_c V_c (S_c - K_c u_c + f_c) = -sum_p (F_D,p + F_L,p) exactly when the particle sees
-// the weight-averaged cell velocity (Newton's third law; the drag leak of numerics.md §1.3 is the
+// the weight-averaged cell velocity (Newton's third law; the drag leak of docs/numerics.md §1.3 is the
 // difference to the interpolated velocity).
-// Weights (numerics.md §2):
+// Weights (docs/numerics.md §2):
 //   divided    spheres: 29 equal parts, the centre and 2 shells x 14 directions at the volume
 //              centroids r = 0.6276 R and 0.9085 R of the shells (CFDEM dividedVoidFraction)
 //   satellite  spherocylinders: n_s equal-length slices of the tip-to-tip axis, each weighted by

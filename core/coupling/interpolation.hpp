@@ -1,5 +1,5 @@
 #pragma once
-// Grid -> particle (numerics.md §3): at each particle centre
+// Grid -> particle (docs/numerics.md §3): at each particle centre
 //   u_f   each MAC velocity component trilinearly from its own face lattice
 //   eps   trilinearly from the cell centres, clamped to [eps_min, 1]
 //   G p'  each face-gradient component trilinearly from its face lattice (the same discrete

@@ -168,8 +168,8 @@ class FluidStage : public pipeline::CouplingStage {
     max_abs_mass_balance_ = std::max(max_abs_mass_balance_, std::abs(d.mass_balance_error));
     max_cfl_ = std::max(max_cfl_, d.max_cfl);
     inlet_pressure_ = plenum_pressure();
-    if (d.time > 0.5 * p.end_time) pressure_drop_.add(d.time, inlet_pressure_);  // DESIGN.md §5: the last half
-    // The gas side of the drag leak of the implicit exchange (numerics.md §1.3): the particles saw
+    if (d.time > 0.5 * p.end_time) pressure_drop_.add(d.time, inlet_pressure_);  // docs/design.md §5: the last half
+    // The gas side of the drag leak of the implicit exchange (docs/numerics.md §1.3): the particles saw
     // beta_p u_f(x_p)^n, the gas K_c u_c^{n+1} with the same weights (the v_p parts cancel exactly).
     const std::vector<Vec3> u = p.solver.cell_velocity();
     const double V = p.solver.grid().cell_volume();
@@ -354,7 +354,7 @@ class InterpolationStage : public pipeline::CouplingStage {
 
   void declare_series(io::Series& s) const override {
     s.add_column("drag_leak", "N", 3,
-                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag (numerics.md 1.3)");
+                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag (docs/numerics.md 1.3)");
     s.add_column("drag_leak_lag", "N", 3, "part of drag_leak from the one-step-old gas velocity: sum beta_p (u_f^n - u_f^{n+1})(x_p)");
     s.add_column("drag_leak_transfer", "N", 3,
                  "part of drag_leak from interpolation vs deposition: sum beta_p u_f^{n+1}(x_p) - sum_c V K_c u_c^{n+1}");

@@ -1,6 +1,6 @@
 #pragma once
 // The two-way coupling of a case with a fluid, as the run driver's coupling stages (pipeline/stage.hpp;
-// DESIGN.md §1; numerics.md §6). After each DEM sub-cycle of /time/cfd_step / /time/dem_step
+// docs/design.md §1; docs/numerics.md §6). After each DEM sub-cycle of /time/cfd_step / /time/dem_step
 // steps, at t^{n+1}:
 //
 //   deposition     eps^{n+1}, K = sum w beta / V, S = sum w beta v / V, f = -sum w F_L / V (lift
@@ -11,7 +11,7 @@
 //                  pressure force) at the particle centres (coupling/interpolation.hpp)
 //   closures       one batch per family (coupling/closure_evaluation.hpp); then, for the next
 //                  sub-cycle: drag_beta, fluid_velocity, hydro_force = F_L - V_p G p' - rho_f V_p g
-//                  (model A, numerics.md §1.1, §3; /hydrodynamics/pressure_force) and hydro_torque
+//                  (model A, docs/numerics.md §1.1, §3; /hydrodynamics/pressure_force) and hydro_torque
 //   verification   only in verification cases (/verification/measure): the measured quantity and
 //                  the expected one in summary.json (docs/coupling.md §5)
 //

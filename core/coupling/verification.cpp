@@ -37,7 +37,7 @@ const std::vector<std::string>& measure_names() {
   return names;
 }
 
-//! Ergun pressure gradient -dp/dz [Pa/m] of a packed bed (closures.md §10): eps fluid fraction, U
+//! Ergun pressure gradient -dp/dz [Pa/m] of a packed bed (docs/closures.md §10): eps fluid fraction, U
 //! superficial velocity [m/s], d particle diameter [m].
 double ergun_gradient(double eps, double U, double d, double rho, double mu) {
   const double s = 1.0 - eps, e3 = eps * eps * eps;

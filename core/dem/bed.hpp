@@ -1,5 +1,5 @@
 #pragma once
-// Initial beds (numerics.md §7): insertion without overlap, settling under gravity until at rest,
+// Initial beds (docs/numerics.md §7): insertion without overlap, settling under gravity until at rest,
 // colouring by height into two equal halves. Case keys: /particles/initial/generate/* (below),
 // /seed. Spheres: a jittered simple-cubic lattice. Rods: a lattice of nearly horizontal rods with
 // random tilts, alternating x and y per layer, or random insertion in batches poured onto the

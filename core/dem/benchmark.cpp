@@ -62,7 +62,7 @@ BedSpec bench_bed_spec(const std::string& shape) {
   }
   // at rest below 5 mm/s, as the paper's cases (cases/mema2020): the last rattlers of a bed with
   // mu = mu_r = 0.46 creep for seconds before all are below 1 mm/s; LIGGGHTS settles for a fixed
-  // 0.8 s and ends with v_rms 8.5e-5 m/s (perf-liggghts.md)
+  // 0.8 s and ends with v_rms 8.5e-5 m/s (docs/liggghts-reference.md)
   s.max_speed = 5e-3;
   s.max_time = 5.0;
   return s;

@@ -1,7 +1,7 @@
 #pragma once
-// `fluidbed bench dem` (DESIGN.md §4): the DEM on the paper's bed of 32,500 particles with exactly
-// the LIGGGHTS anchor's contact parameters and skin (../shared/bench/liggghts/in.params,
-// reference/perf-liggghts.md), settled once from a lattice and cached as a particle-state file
+// `fluidbed bench dem` (docs/design.md §4): the DEM on the paper's bed of 32,500 particles with exactly
+// the LIGGGHTS anchor's contact parameters and skin (tools/bench/liggghts/in.params,
+// docs/liggghts-reference.md), settled once from a lattice and cached as a particle-state file
 // with its contact histories (so that the dense run continues the settled state as LIGGGHTS
 // continues from its restart).
 //   dense:    the settled bed at rest, gravity only;

@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the DEM engine (docs/case-layout.md: /time/dem_step, /gravity, /domain/size,
 // /contact/*, /particles/frozen) and the constants derived from them per contact kind.
-// Contact model (numerics.md §4.3-4.5, LIGGGHTS hooke/stiffness + tangential history + epsd2):
+// Contact model (docs/numerics.md §4.3-4.5, LIGGGHTS hooke/stiffness + tangential history + epsd2):
 //   F_n = k_n delta + gamma_n v_n,  gamma_n = 2 zeta sqrt(m_eff k_n),
 //   zeta = -ln e / sqrt(pi^2 + ln^2 e),  m_eff = m_i m_j/(m_i + m_j) (translational; walls: m),
 //   F_t = -k_t delta_t - gamma_t v_t, |F_t| <= mu |F_n|,  gamma_t = (gamma_t/gamma_n) gamma_n,

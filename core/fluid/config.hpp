@@ -12,7 +12,7 @@ namespace fluidbed::fluid {
 
 enum class Walls { free_slip, no_slip };
 enum class Convection { van_leer, minmod, upwind };
-//! Source of d(eps)/dt in the continuity equation (numerics.md §1.2 step 3).
+//! Source of d(eps)/dt in the continuity equation (docs/numerics.md §1.2 step 3).
 enum class EpsTimeDerivative { difference, solids_continuity };
 
 std::string to_string(Walls w);

@@ -1,6 +1,6 @@
 #pragma once
 // Exact solver of the pressure operator of the column with coefficients that are uniform within
-// each z-layer (numerics.md §1.5 with layer-wise coefficients):
+// each z-layer (docs/numerics.md §1.5 with layer-wise coefficients):
 //   (L phi)_c = sum over the faces f of c of  b_f (phi_c - phi_nb) / h_f^2,
 // b_f = bx(k), by(k) on the x- and y-faces of layer k and bz(k) on the z-faces k (between layers
 // k-1 and k), zero normal gradient on the side walls (x, y) and at the inlet (z = 0), and

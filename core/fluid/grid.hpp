@@ -1,6 +1,6 @@
 #pragma once
 // The uniform fluid grid of the column [0,Lx]x[0,Ly]x[0,Lz] (z up, inlet at z = 0) and its
-// staggered (MAC) lattices, numerics.md §1.2:
+// staggered (MAC) lattices, docs/numerics.md §1.2:
 //   cells    nx x ny x nz, centres ((i+1/2)dx, (j+1/2)dy, (k+1/2)dz): eps, p', K, S, f_exp
 //   x-faces  (nx+1) x ny x nz at (i dx, (j+1/2)dy, (k+1/2)dz): u, G_x p'
 //   y-faces  nx x (ny+1) x nz at ((i+1/2)dx, j dy, (k+1/2)dz): v, G_y p'
@@ -78,7 +78,7 @@ class Grid {
     return i;
   }
   //! Cell index along `axis` of coordinate x: floor_index clamped to [0, n-1]. Points outside
-  //! the domain fold into the adjacent interior cell (numerics.md §9: a point on a face belongs
+  //! the domain fold into the adjacent interior cell (docs/numerics.md §9: a point on a face belongs
   //! to the upper cell, a point at x = Lx to cell n-1). NaN maps to 0; callers check finiteness.
   int cell_index(int axis, double x) const noexcept {
     const int i = floor_index(axis, x);

@@ -1,5 +1,5 @@
 #pragma once
-// Variable-coefficient pressure-correction equation of the projection (numerics.md §1.2 step 3,
+// Variable-coefficient pressure-correction equation of the projection (docs/numerics.md §1.2 step 3,
 // §1.5), in the symmetric positive definite form A phi = b with
 //   (A phi)_c = sum over the faces f of c of  beta_f (phi_c - phi_nb) / h_f^2,
 // beta_f = eps_f^2 / A_f, no flux through the side walls and the inlet (Neumann), and phi = 0
@@ -39,7 +39,7 @@ class PressureSolver {
   void apply(const double* x, double* y) const;
 
   //! Preconditioner M (docs/fluid.md compares them):
-  //!   laplacian         the constant-coefficient fast solver (numerics.md §1.5)
+  //!   laplacian         the constant-coefficient fast solver (docs/numerics.md §1.5)
   //!   scaled_laplacian  D^1/2 L D^1/2 with D = diag(A)/diag(L) (local coefficient level)
   //!   layered           (default) the fast solver with the layer means of the coefficients (exact for a
   //!                     bed that varies only with height)

@@ -11,7 +11,7 @@ namespace fluidbed::fluid {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// TVD face values (numerics.md §1.2): phi_f = phi_U + 1/2 psi(r) (phi_D - phi_U), written without
+// TVD face values (docs/numerics.md §1.2): phi_f = phi_U + 1/2 psi(r) (phi_D - phi_U), written without
 // the ratio r = (phi_U - phi_UU)/(phi_D - phi_U) so that it stays finite: limited(up, dn) = psi(r) dn.
 
 template <Convection C>
@@ -137,7 +137,7 @@ void Solver::set_exchange(const Exchange& ex) {
 
 // ---------------------------------------------------------------------------------------------
 // Viscous stresses eps tau, tau = mu (grad u + grad u^T - 2/3 div u I), with the velocities of
-// level n and eps of level n+1 (numerics.md §1.2: explicit). Normal stresses at cell centres,
+// level n and eps of level n+1 (docs/numerics.md §1.2: explicit). Normal stresses at cell centres,
 // shear stresses on the cell edges. Walls: free-slip carries no shear; no-slip uses the ghost
 // -u (tangential velocity 0 on the wall). Inlet: the inflow has no tangential velocity. Outlet:
 // zero normal gradient of the tangential velocity.
@@ -264,7 +264,7 @@ void Solver::viscous_stresses() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Predictor (numerics.md §1.2 step 2) on every face with a momentum equation:
+// Predictor (docs/numerics.md §1.2 step 2) on every face with a momentum equation:
 //   A_f u* = rho eps_f u^n/dt - rho C(u^n) + V(u^n) - eps_f G p'^n + S_f + f_f,  A_f = rho eps_f/dt + K_f
 // C is the advective term eps (u.grad)u in the form div(F u) - u div(F) over the staggered
 // control volume, F the superficial face flux of level n, face values of u by the TVD limiter.
@@ -562,7 +562,7 @@ void Solver::predictor(double dt) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Right-hand side of the projection (numerics.md §1.2 step 3):
+// Right-hand side of the projection (docs/numerics.md §1.2 step 3):
 //   D((eps_f^2/A_f) G phi) = D(eps_f u*) + d(eps)/dt   ->   A phi = b,  b = -(D(eps_f u*) + d(eps)/dt)
 // with the inlet flux U_in through the bottom faces and no flux through the walls. Also the
 // flux scale sum |face fluxes|/h + |d eps/dt| per cell, the reference of the PCG residual.

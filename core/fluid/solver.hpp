@@ -1,13 +1,13 @@
 #pragma once
-// The gas phase: volume-averaged Navier-Stokes, model A (paper Eqs. 6-8; numerics.md §1.1-1.4),
+// The gas phase: volume-averaged Navier-Stokes, model A (paper Eqs. 6-8; docs/numerics.md §1.1-1.4),
 //   d(eps)/dt + div(eps u) = 0                                                        (6)
 //   rho eps (du/dt + u.grad u) = -eps grad p' + div(eps tau) - K u + S + f_exp        (7)
 // with p' = p - rho_f g.x (the hydrostatic head of the gas removed, so gravity drops out of (7)),
 // u the interstitial velocity, and the particle exchange R_fp = -K u + S + f_exp of Eq. 8 split
 // into an implicit part K = sum w beta / V and explicit parts S = sum w beta v_p / V and
-// f_exp = -sum w F_lift / V (numerics.md §1.3). Staggered MAC grid (grid.hpp), advective form with
+// f_exp = -sum w F_lift / V (docs/numerics.md §1.3). Staggered MAC grid (grid.hpp), advective form with
 // a TVD convection, explicit viscous stress, drag implicit in the diagonal, and an incremental
-// pressure projection whose Poisson coefficient is eps_f^2/A_f (numerics.md §1.2), solved by PCG
+// pressure projection whose Poisson coefficient is eps_f^2/A_f (docs/numerics.md §1.2), solved by PCG
 // (pressure_solver.hpp). Boundary conditions: uniform superficial inflow U_in(t) through z = 0
 // (ramped), p' = 0 on the outlet face z = Lz with zero-gradient velocity, side walls with zero
 // normal flux and free-slip (default) or no-slip tangential velocity. docs/fluid.md has the

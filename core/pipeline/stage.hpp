@@ -1,7 +1,7 @@
 #pragma once
 // The stage interface of the run pipeline (the sequence of stages that run once per coupling
-// step, after the DEM sub-cycle): the place of the fluid and coupling stages (DESIGN.md §1:
-// deposit void fraction and exchange terms -> fluid step -> interpolate -> closures, numerics.md
+// step, after the DEM sub-cycle): the place of the fluid and coupling stages (docs/design.md §1:
+// deposit void fraction and exchange terms -> fluid step -> interpolate -> closures, docs/numerics.md
 // §6). The driver owns the time loop, the outputs and the
 // checkpoints; a stage brings its work, its series columns, its fluid snapshots, its checkpoint
 // state and its summary keys. A case whose factory makes no stage is DEM-only and runs no

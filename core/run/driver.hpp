@@ -1,5 +1,5 @@
 #pragma once
-// The simulation driver behind `fluidbed run` (DESIGN.md §1, §4, §5).
+// The simulation driver behind `fluidbed run` (docs/design.md §1, §4, §5).
 //
 // It assembles the per-step pipeline from the case and logs it at start: the DEM engine (sphere
 // or rod kernels, rolling model, threads); the coupling stages (pipeline/stage.hpp: deposition, fluid
