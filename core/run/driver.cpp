@@ -10,19 +10,20 @@
 #include <limits>
 #include <map>
 
-#include "analysis/bed.hpp"
+#include "analysis/bed_statistics.hpp"
 #include "analysis/mixing.hpp"
 #include "case/case.hpp"
 #include "common/errors.hpp"
 #include "common/files.hpp"
 #include "common/log.hpp"
+#include "common/text.hpp"
 #include "coupling/stages.hpp"
 #include "dem/engine.hpp"
 #include "io/manifest.hpp"
 #include "io/results.hpp"
 #include "io/state_file.hpp"
 #include "registry/registry.hpp"
-#include "run/bed.hpp"
+#include "run/initial_bed.hpp"
 #include "run/checkpoint.hpp"
 
 namespace fluidbed::run {
@@ -32,22 +33,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-std::string duration_text(double s) {
-  if (!std::isfinite(s)) return "?";
-  char buf[32];
-  const auto total = static_cast<long>(s + 0.5);
-  if (total >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
-  else if (total >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", total);
-  return buf;
-}
 
 // ---------------------------------------------------------------- what the case asks for
 
@@ -64,8 +49,8 @@ std::int64_t steps_of(const Case& c, const std::string& pointer, double dt, std:
   const double k = std::round(v / dt);
   const char* of = unit == 1 ? "/time/dem_step" : "/time/cfd_step";
   if (!(k >= 1.0) || std::fabs(k * dt - v) > 1e-9 * v || static_cast<std::int64_t>(k) % unit != 0) {
-    errors.add(c.where(pointer) + ": " + g(v) + " s is not a positive whole multiple of " + of + " (" +
-               g(dt * static_cast<double>(unit)) + " s)");
+    errors.add(c.where(pointer) + ": " + printf_g(v) + " s is not a positive whole multiple of " + of + " (" +
+               printf_g(dt * static_cast<double>(unit)) + " s)");
     return unit;
   }
   return static_cast<std::int64_t>(k);
@@ -88,16 +73,15 @@ Schedule make_schedule(const Case& c, bool coupled) {
   return s;
 }
 
-//! The coupled stages are not part of this build yet: a case with a fluid is refused up front.
-void require_dem_only(const Case& c) {
-  ErrorList errors;
+//! A run without coupling stages is DEM-only: its case has no fluid (a stage factory that makes
+//! no stage for a fluid would drop the gas silently) and so no hydrodynamic model either.
+void check_dem_only(const Case& c) {
   if (c.has("/fluid"))
-    errors.add(c.where("/fluid") +
-               ": coupled CFD-DEM runs are not available in this build yet (no coupling stage); remove /fluid "
-               "or set it to null for a DEM-only run");
+    throw RunError(c.where("/fluid") + ": the stage factory made no coupling stage for a case with a fluid");
+  ErrorList errors;
   for (const char* family : {"drag", "lift", "torque"}) {
     const std::string ptr = std::string("/hydrodynamics/") + family;
-    if (c.has(ptr) && !c.has("/fluid"))
+    if (c.has(ptr))
       errors.add(c.where(ptr) + ": a hydrodynamic model needs a fluid, and this case has none (/fluid absent or null)");
   }
   errors.throw_if_any();
@@ -142,7 +126,7 @@ class Progress {
     const double eta = rate > 0.0 ? (end_ - t) / rate : nan;
     char line[200];
     std::snprintf(line, sizeof line, "t = %.4f of %g s (%.1f %%), %.3g simulated s per wall hour, ETA %s", t, end_,
-                  100.0 * t / end_, rate * 3600.0, duration_text(eta).c_str());
+                  100.0 * t / end_, rate * 3600.0, compact_duration_text(eta).c_str());
     if (terminal_) {
       std::fprintf(stderr, "\r%-100s", line);
       std::fflush(stderr);
@@ -202,9 +186,9 @@ struct StageClock {
 
 //! The DEM engine, or for an empty column (/particles/count 0, a fluid-only verification case) a
 //! step counter with the same interface, since the engine needs particles.
-class Dem {
+class DemStepper {
  public:
-  Dem(const dem::Parameters& params, ParticleStore& store) : dt_(params.dt) {
+  DemStepper(const dem::Parameters& params, ParticleStore& store) : dt_(params.dt) {
     if (store.size() > 0) engine_ = std::make_unique<dem::Engine>(params, store);
   }
   void step(std::int64_t count) { engine_ ? engine_->step(count) : void(steps_ += count); }
@@ -245,15 +229,15 @@ class Simulation {
         schedule_(make_schedule(c, !stages_.empty())),
         stage_time_(stages_.size(), 0.0),
         params_(make_params(c, threads)),
-        engine_(params_, store_),
+        dem_(params_, store_),
         session_start_(Clock::now()) {
     // A settled bed continues with its contact histories, without re-loading the springs.
-    if (settled) engine_.import_state(*settled);
+    if (settled) dem_.import_state(*settled);
   }
 
   //! Resumes from a checkpoint: histories, forces, series, snapshot index, wall times, stage states.
   void restore(const Checkpoint& cp) {
-    engine_.import_state(cp.contacts);
+    dem_.import_state(cp.contacts);
     wall_before_ = cp.timing.value("wall_time_s", 0.0);
     before_ = StageClock::from_json(cp.timing.value("stage_wall_time_s", nlohmann::json::object()));
     io::Series series = out_.series();  // declared columns, no rows
@@ -298,22 +282,22 @@ class Simulation {
       spdlog::info("pipeline: DEM-only case (no fluid step, no coupling stages); {} threads", threads_);
     } else {
       spdlog::info("pipeline: coupled case, one coupling step every {} DEM steps ({} s); {} threads",
-                   schedule_.coupling_every, g(schedule_.coupling_every * schedule_.dt), threads_);
+                   schedule_.coupling_every, printf_g(schedule_.coupling_every * schedule_.dt), threads_);
       for (const auto& stage : stages_) spdlog::info("pipeline: every coupling step: {}", stage->describe());
     }
-    spdlog::info("pipeline: every DEM step: {}", engine_.describe());
+    spdlog::info("pipeline: every DEM step: {}", dem_.describe());
     std::string series = "kinetic energy, bed height, coordination number";
     if (mixing_.enabled)
       series += ", mixing entropy and Lacey index on " + std::to_string(mixing_.grid.cells[0]) + " x " +
                 std::to_string(mixing_.grid.cells[1]) + " x " + std::to_string(mixing_.grid.cells[2]) +
-                " cells (t95 threshold " + g(mixing_.threshold) + ")";
+                " cells (t95 threshold " + printf_g(mixing_.threshold) + ")";
     else
       series += "; mixing analysis off";
     if (store_.shape.is_rod()) series += ", axis orientation";
-    spdlog::info("pipeline: every {} s: series ({})", g(schedule_.series_every * schedule_.dt), series);
+    spdlog::info("pipeline: every {} s: series ({})", printf_g(schedule_.series_every * schedule_.dt), series);
     spdlog::info("pipeline: every {} s: particle snapshot; every {} s: checkpoint; until {} s = {} DEM steps",
-                 g(schedule_.snapshot_every * schedule_.dt), g(schedule_.checkpoint_every * schedule_.dt),
-                 g(schedule_.end_step * schedule_.dt), schedule_.end_step);
+                 printf_g(schedule_.snapshot_every * schedule_.dt), printf_g(schedule_.checkpoint_every * schedule_.dt),
+                 printf_g(schedule_.end_step * schedule_.dt), schedule_.end_step);
   }
 
   //! Runs from the current step to the end. On RunError writes the summary as "failed" and rethrows.
@@ -321,7 +305,7 @@ class Simulation {
     try {
       std::int64_t step = start_step_;
       if (!resumed_) {
-        for (auto& stage : stages_) stage->initialise(store_, engine_.time());
+        for (auto& stage : stages_) stage->initialise(store_, dem_.time());
         sample();
         snapshot();
         publish("running");
@@ -340,16 +324,16 @@ class Simulation {
                                             step + chunk});
         if (stages_.empty()) {
           const auto t0 = Clock::now();
-          engine_.step(next - step);
+          dem_.step(next - step);
           stage_.dem += seconds_since(t0);
         } else {
           for (std::int64_t k = step; k < next; k += sub) {
             const auto t0 = Clock::now();
-            engine_.step(sub);
+            dem_.step(sub);
             stage_.dem += seconds_since(t0);
             for (std::size_t i = 0; i < stages_.size(); ++i) {
               const auto t1 = Clock::now();
-              stages_[i]->step(store_, engine_.time());
+              stages_[i]->step(store_, dem_.time());
               stage_time_[i] += seconds_since(t1);
             }
           }
@@ -363,12 +347,12 @@ class Simulation {
         }
         // A checkpoint at the end too, from which `--resume --set /time/end=T` runs on.
         if (end || step % schedule_.checkpoint_every == 0) checkpoint();
-        progress.update(engine_.time(), end);
+        progress.update(dem_.time(), end);
       }
       progress.finish();
       return publish("finished");
     } catch (const RunError& e) {
-      spdlog::error("run failed at t = {} s: {}", g(engine_.time()), e.what());
+      spdlog::error("run failed at t = {} s: {}", printf_g(dem_.time()), e.what());
       try {
         publish("failed", e.what());
       } catch (const std::exception& again) {
@@ -404,16 +388,16 @@ class Simulation {
 
   void sample() {
     const auto t0 = Clock::now();
-    const double t = engine_.time();
-    const double ke = engine_.kinetic_energy();
-    if (!std::isfinite(ke)) throw RunError("t = " + g(t) + " s: the kinetic energy is not finite");
+    const double t = dem_.time();
+    const double ke = dem_.kinetic_energy();
+    if (!std::isfinite(ke)) throw RunError("t = " + printf_g(t) + " s: the kinetic energy is not finite");
     io::Series& s = out_.series();
     s.begin(t);
     s.set("kinetic_energy", ke);
-    s.set("max_speed", engine_.max_speed());
+    s.set("max_speed", dem_.max_speed());
     s.set("bed_height", analysis::bed_height(store_.position));
     s.set("particles_outside", static_cast<double>(count_outside()));
-    s.set("coordination_number", engine_.statistics().contacts_per_particle);
+    s.set("coordination_number", dem_.statistics().contacts_per_particle);
     if (mixing_.enabled) {
       const auto m = analysis::mixing(store_.position, store_.colour, mixing_.grid);
       s.set("mixing_entropy", m.entropy);
@@ -440,10 +424,10 @@ class Simulation {
 
   void snapshot() {
     const auto t0 = Clock::now();
-    out_.write_particle_snapshot(engine_.time(), store_);
+    out_.write_particle_snapshot(dem_.time(), store_);
     if (out_.header().fluid && case_.flag("/output/fluid_snapshots"))
       for (const auto& stage : stages_)
-        if (stage->fluid_grid()) out_.write_fluid_snapshot(engine_.time(), stage->fluid_snapshot());
+        if (stage->fluid_grid()) out_.write_fluid_snapshot(dem_.time(), stage->fluid_snapshot());
     stage_.output += seconds_since(t0);
   }
 
@@ -453,7 +437,7 @@ class Simulation {
     s.analysis += stage_.analysis;
     s.output += stage_.output;
     s.checkpoint += stage_.checkpoint;
-    const auto& dem = engine_.statistics().time;
+    const auto& dem = dem_.statistics().time;
     s.dem_neighbour += dem.neighbour;
     s.dem_forces += dem.forces;
     s.dem_integration += dem.integration;
@@ -469,12 +453,12 @@ class Simulation {
 
   void checkpoint() {
     const auto t0 = Clock::now();
-    engine_.force_rebuild();  // both the uninterrupted and the resumed run rebuild here
+    dem_.force_rebuild();  // both the uninterrupted and the resumed run rebuild here
     Checkpoint cp;
-    cp.step = engine_.step_count();
-    cp.time = engine_.time();
+    cp.step = dem_.step_count();
+    cp.time = dem_.time();
     cp.particles = store_;
-    cp.contacts = engine_.export_state();
+    cp.contacts = dem_.export_state();
     cp.series = out_.series();
     cp.particle_times = out_.particle_times();
     cp.fluid_times = out_.fluid_times();
@@ -486,17 +470,17 @@ class Simulation {
       }
     });
     stage_.checkpoint += seconds_since(t0);
-    spdlog::debug("checkpoint at t = {} s (step {})", g(cp.time), cp.step);
+    spdlog::debug("checkpoint at t = {} s (step {})", printf_g(cp.time), cp.step);
   }
 
   nlohmann::json summary(const std::string& status, const std::string& error) const {
     nlohmann::json s;
-    const double t = engine_.time();
+    const double t = dem_.time();
     s["status"] = status;
     if (!error.empty()) s["error"] = error;
     s["simulated_time_s"] = t;
     s["end_time_s"] = schedule_.end_step * schedule_.dt;
-    s["steps"] = engine_.step_count();
+    s["steps"] = dem_.step_count();
     s["wall_time_s"] = wall_time();
     s["threads"] = threads_;
     s["particle_count"] = store_.size();
@@ -506,8 +490,8 @@ class Simulation {
     s["mean_pressure_drop_pa"] = nullptr;  // no fluid
     s["bed_height_m"] = analysis::bed_height(store_.position);
     s["particles_outside"] = count_outside();
-    s["kinetic_energy_j"] = engine_.kinetic_energy();
-    s["contacts_per_particle"] = engine_.statistics().contacts_per_particle;
+    s["kinetic_energy_j"] = dem_.kinetic_energy();
+    s["contacts_per_particle"] = dem_.statistics().contacts_per_particle;
     if (mixing_.enabled) {
       const auto m = analysis::mixing(store_.position, store_.colour, mixing_.grid);
       const io::Series& series = out_.series();
@@ -537,12 +521,12 @@ class Simulation {
     s["stage_wall_time_s"] = stages().to_json();
     const double session_wall = seconds_since(session_start_);
     // From the step count: t - start time leaves a round-off residue (1e-15 s) right after a resume.
-    const double session_sim = static_cast<double>(engine_.step_count() - start_step_) * schedule_.dt;
+    const double session_sim = static_cast<double>(dem_.step_count() - start_step_) * schedule_.dt;
     s["simulated_seconds_per_wall_hour"] = session_wall > 0.0 ? 3600.0 * session_sim / session_wall : 0.0;
     s["snapshots"] = out_.particle_times().size();
     s["resumes"] = resumes_;
-    s["dem_rebuilds_this_session"] = engine_.statistics().rebuilds;
-    s["large_overlaps_this_session"] = engine_.statistics().large_overlaps;
+    s["dem_rebuilds_this_session"] = dem_.statistics().rebuilds;
+    s["large_overlaps_this_session"] = dem_.statistics().large_overlaps;
     for (const auto& stage : stages_) s.update(stage->summary());
     return s;
   }
@@ -566,7 +550,7 @@ class Simulation {
   Schedule schedule_;
   std::vector<double> stage_time_;  // wall time of each coupling stage, this session
   dem::Parameters params_;
-  Dem engine_;
+  DemStepper dem_;
   Clock::time_point session_start_;
   double wall_before_ = 0.0;
   StageClock before_, stage_;
@@ -657,7 +641,7 @@ RunResult run_case(const RunOptions& options) {
   omp_set_num_threads(threads);
   InitialBed bed = initial_bed(c, threads);
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages = make_stages(c, bed.particles);
-  if (stages.empty()) require_dem_only(c);
+  if (stages.empty()) check_dem_only(c);
 
   io::ResultsFolder out(dir, make_header(c, bed.particles, stages));
   out.set_analysis_info(mixing_info(c));
@@ -676,8 +660,8 @@ RunResult run_case(const RunOptions& options) {
   sim.declare_series();
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
-  spdlog::info("finished: {} s simulated in {} s wall; results in {}", g(result.summary["simulated_time_s"].get<double>()),
-               g(result.summary["wall_time_s"].get<double>()), dir.string());
+  spdlog::info("finished: {} s simulated in {} s wall; results in {}", printf_g(result.summary["simulated_time_s"].get<double>()),
+               printf_g(result.summary["wall_time_s"].get<double>()), dir.string());
   warn_outside_validity(result.summary);
   return result;
 }
@@ -709,8 +693,8 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
       throw InputError((dir / io::names::case_json).string() + ": /time/end: missing; cannot run the case on");
     old_end = (*end)["end"].get<double>();
     if (!std::isfinite(*new_end) || !(*new_end > *old_end))
-      throw InputError("fluidbed run --resume " + dir.string() + " --set /time/end=" + g(*new_end) +
-                       ": must be later than the run's end, " + g(*old_end) + " s");
+      throw InputError("fluidbed run --resume " + dir.string() + " --set /time/end=" + printf_g(*new_end) +
+                       ": must be later than the run's end, " + printf_g(*old_end) + " s");
     merged["time"]["end"] = *new_end;
   }
   const Case c(merged, dir / io::names::case_json, {}, {dir / io::names::case_json});
@@ -727,7 +711,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
 
   RunLog run_log(dir / io::names::log);
   Checkpoint cp = read_checkpoint(dir / io::names::checkpoint);
-  spdlog::info("fluidbed run --resume {}: continuing from t = {} s (step {})", dir.string(), g(cp.time), cp.step);
+  spdlog::info("fluidbed run --resume {}: continuing from t = {} s (step {})", dir.string(), printf_g(cp.time), cp.step);
   if (recorded > 0 && threads != recorded)
     spdlog::warn("resuming on {} threads, the run started on {}: results will not be bit-identical to an "
                  "uninterrupted run",
@@ -737,7 +721,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
   ParticleStore particles = cp.particles;
   stages = make_stages(c, particles);
-  if (stages.empty()) require_dem_only(c);
+  if (stages.empty()) check_dem_only(c);
   // The checkpoint's hydrodynamic terms win over what a stage set up when it was made (they drive
   // the next DEM sub-cycle and are part of the state).
   if (cp.particles.has_hydrodynamics()) {
@@ -756,7 +740,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   if (new_end) {
     out.write_json(io::names::case_json, merged);
     resume_entry["end_s"] = {{"from", *old_end}, {"to", *new_end}};
-    spdlog::info("running on from the end {} s to {} s", g(*old_end), g(*new_end));
+    spdlog::info("running on from the end {} s to {} s", printf_g(*old_end), printf_g(*new_end));
   }
   manifest["resumes"].push_back(resume_entry);
   out.write_json(io::names::manifest, manifest);
@@ -766,7 +750,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   sim.restore(cp);
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
-  spdlog::info("finished: {} s simulated; results in {}", g(result.summary["simulated_time_s"].get<double>()), dir.string());
+  spdlog::info("finished: {} s simulated; results in {}", printf_g(result.summary["simulated_time_s"].get<double>()), dir.string());
   warn_outside_validity(result.summary);
   return result;
 }

@@ -18,7 +18,4 @@ int cmd_bench_dem(const Tokens& args);      // cmd_bench_dem.cpp
 int cmd_mixing(const Tokens& args);         // cmd_mixing.cpp
 int cmd_compare(const Tokens& args);        // cmd_compare.cpp
 
-//! For subcommands that a later part of the project brings: a one-line message and exit 2.
-int not_available(const std::string& command);
-
 }  // namespace fluidbed::cli

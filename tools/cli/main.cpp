@@ -19,11 +19,6 @@
 
 namespace fluidbed::cli {
 
-int not_available(const std::string& command) {
-  std::cerr << "error: fluidbed " << command << ": not available yet in fluidbed " << build_info::version << "\n";
-  return 2;
-}
-
 namespace {
 
 const char* kUsage =

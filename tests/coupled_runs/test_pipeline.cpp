@@ -208,7 +208,7 @@ TEST_CASE("pipeline: a particle above the column top feels no gas and puts nothi
   bed.position[243] = {0.03, 0.03, 0.46};
   bed.velocity[243] = {0.0, 0.0, 1.0};
   bed.omega[243] = {};
-  io::write_particle_state(dir / "bed.h5", bed, {{"made_by", "tests/coupled"}});
+  io::write_particle_state(dir / "bed.h5", bed, {{"made_by", "tests/coupled_runs"}});
   const Json s = run_coupled(case_file, dir / "out", {"/particles/count=244"});
   REQUIRE(s["status"] == "finished");
   h5::File f = h5::File::open(dir / "out" / "results.h5");

@@ -48,7 +48,7 @@ inline std::filesystem::path write_lattice_bed(const std::filesystem::path& file
         s.omega.push_back({});
       }
   std::filesystem::create_directories(file.parent_path());
-  io::write_particle_state(file, s, {{"made_by", "tests/coupled: jittered cubic lattice"}});
+  io::write_particle_state(file, s, {{"made_by", "tests/coupled_runs: jittered cubic lattice"}});
   if (count) *count = s.size();
   return file;
 }
@@ -71,9 +71,9 @@ inline std::filesystem::path small_bed_case(const std::filesystem::path& dir, st
     s.velocity.push_back({speed(rng), speed(rng), speed(rng)});
     s.omega.push_back({});
   }
-  io::write_particle_state(dir / "bed.h5", s, {{"made_by", "tests/coupled"}});
+  io::write_particle_state(dir / "bed.h5", s, {{"made_by", "tests/coupled_runs"}});
   const Json c = {
-      {"description", "small fluidised bed of AR-1 spheres (tests/coupled)"},
+      {"description", "small fluidised bed of AR-1 spheres (tests/coupled_runs)"},
       {"domain", {{"size", {0.06, 0.06, 0.45}}}},
       {"time", {{"end", end}, {"dem_step", 1e-5}, {"cfd_step", 1e-4}}},
       {"particles",

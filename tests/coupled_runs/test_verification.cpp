@@ -92,7 +92,7 @@ TEST_CASE("verification: a fixed jittered lattice bed with gidaspow drag gives t
   std::size_t count = 0;
   write_lattice_bed(dir / "bed.h5", 0.09, &count);  // 12,000 spheres of 3 mm, eps about 0.48
   const Json c = {
-      {"description", "fixed bed, gidaspow (tests/coupled)"},
+      {"description", "fixed bed, gidaspow (tests/coupled_runs)"},
       {"domain", {{"size", {0.06, 0.06, 0.24}}}},
       {"time", {{"end", 0.12}}},
       {"particles",

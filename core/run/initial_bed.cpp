@@ -1,4 +1,4 @@
-#include "run/bed.hpp"
+#include "run/initial_bed.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "analysis/bed.hpp"
+#include "analysis/bed_statistics.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "analysis/bed.hpp"
+#include "analysis/bed_statistics.hpp"
 #include "common/errors.hpp"
 
 using namespace fluidbed;
