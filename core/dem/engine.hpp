@@ -106,7 +106,7 @@ class Engine {
   //! The store this engine works on.
   ParticleStore& store() noexcept;
 
-  struct Impl;  //!< opaque (engine.cpp)
+  struct Impl;  //!< opaque (engine_impl.hpp)
 
  private:
   std::unique_ptr<Impl> impl_;
