@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <charconv>
 #include <functional>
 #include <cmath>
 #include <limits>
@@ -12,6 +11,7 @@
 #include <sstream>
 
 #include "common/files.hpp"
+#include "common/text.hpp"
 #include "registry/drag_model.hpp"
 #include "registry/registry.hpp"
 
@@ -29,26 +29,6 @@ const std::string kDefaultSource = "default";
 const std::string kSetSource = "--set";
 
 // --- small helpers -------------------------------------------------------------------------------
-
-std::string describe_value(const json& v) {
-  std::string text = v.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "boolean " + text;
-    case json::value_t::string: return "string " + text;
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array of " + std::to_string(v.size());
-    default: return "number " + text;
-  }
-}
-
-//! The shortest text that reads back to the same double.
-std::string number_text(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return std::string(buffer, result.ptr);
-}
 
 bool is_ancestor_or_self(const std::string& ancestor, const std::string& pointer) {
   if (ancestor.empty()) return true;
@@ -210,32 +190,32 @@ const nlohmann::json& Case::at(const std::string& pointer) const {
 
 double Case::number(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_number()) throw InputError(where(pointer) + ": expected a number, got " + describe_value(v));
+  if (!v.is_number()) throw InputError(where(pointer) + ": expected a number, got " + json_value_description_with_length(v));
   return v.get<double>();
 }
 
 std::int64_t Case::integer(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_number_integer()) throw InputError(where(pointer) + ": expected an integer, got " + describe_value(v));
+  if (!v.is_number_integer()) throw InputError(where(pointer) + ": expected an integer, got " + json_value_description_with_length(v));
   return v.get<std::int64_t>();
 }
 
 bool Case::flag(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_boolean()) throw InputError(where(pointer) + ": expected true or false, got " + describe_value(v));
+  if (!v.is_boolean()) throw InputError(where(pointer) + ": expected true or false, got " + json_value_description_with_length(v));
   return v.get<bool>();
 }
 
 std::string Case::string(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_string()) throw InputError(where(pointer) + ": expected a string, got " + describe_value(v));
+  if (!v.is_string()) throw InputError(where(pointer) + ": expected a string, got " + json_value_description_with_length(v));
   return v.get<std::string>();
 }
 
 Vec3 Case::vec3(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
   if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-    throw InputError(where(pointer) + ": expected three numbers, got " + describe_value(v));
+    throw InputError(where(pointer) + ": expected three numbers, got " + json_value_description_with_length(v));
   return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
 
@@ -342,7 +322,7 @@ class Validator {
     bool ok = false;
     for (const auto& t : types) ok = ok || matches_type(value, t);
     if (!ok) {
-      errors_.add(where(pointer) + ": expected " + types_text(types) + ", got " + describe_value(value));
+      errors_.add(where(pointer) + ": expected " + types_text(types) + ", got " + json_value_description_with_length(value));
       return;
     }
     if (value.is_null()) return;
@@ -372,16 +352,16 @@ class Validator {
     if (integer && !value.is_number_integer()) value = static_cast<std::int64_t>(v);
     const std::string units = node.contains("units") ? std::string(" ") + node.at("units").get<std::string>() : "";
     auto fail = [&](const std::string& rule) {
-      errors_.add(where(pointer) + ": " + number_text(v) + units + " is out of range; must be " + rule);
+      errors_.add(where(pointer) + ": " + shortest_text(v) + units + " is out of range; must be " + rule);
     };
     if (node.contains("minimum") && v < node.at("minimum").get<double>())
-      fail(">= " + number_text(node.at("minimum").get<double>()) + units);
+      fail(">= " + shortest_text(node.at("minimum").get<double>()) + units);
     else if (node.contains("exclusive_minimum") && v <= node.at("exclusive_minimum").get<double>())
-      fail("> " + number_text(node.at("exclusive_minimum").get<double>()) + units);
+      fail("> " + shortest_text(node.at("exclusive_minimum").get<double>()) + units);
     else if (node.contains("maximum") && v > node.at("maximum").get<double>())
-      fail("<= " + number_text(node.at("maximum").get<double>()) + units);
+      fail("<= " + shortest_text(node.at("maximum").get<double>()) + units);
     else if (node.contains("exclusive_maximum") && v >= node.at("exclusive_maximum").get<double>())
-      fail("< " + number_text(node.at("exclusive_maximum").get<double>()) + units);
+      fail("< " + shortest_text(node.at("exclusive_maximum").get<double>()) + units);
   }
 
   void check_string(const json& value, const ojson& node, const std::string& pointer) {
@@ -469,12 +449,12 @@ void collect_layers(const fs::path& file, std::vector<Layer>& layers, std::vecto
                     std::vector<fs::path>& sources) {
   const std::string name = file.string();
   const json doc = parse_json_text(read_text_file(file), name);
-  if (!doc.is_object()) throw InputError(name + ": expected a JSON object at the top level, got " + describe_value(doc));
+  if (!doc.is_object()) throw InputError(name + ": expected a JSON object at the top level, got " + json_value_description_with_length(doc));
   sources.push_back(file);
   stack.push_back(fs::weakly_canonical(file));
   if (doc.contains("extends")) {
     const json& ext = doc.at("extends");
-    if (!ext.is_string()) throw InputError(name + ": /extends: expected a string (the base case file), got " + describe_value(ext));
+    if (!ext.is_string()) throw InputError(name + ": /extends: expected a string (the base case file), got " + json_value_description_with_length(ext));
     const fs::path given = ext.get<std::string>();
     const fs::path base = given.is_absolute() ? given : (file.parent_path() / given).lexically_normal();
     std::error_code ec;
@@ -512,13 +492,13 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
     const double ratio = *cfd / *dem;
     const double n = std::round(ratio);
     if (n < 1 || std::fabs(ratio - n) > 1e-9 * ratio)
-      errors.add(v.where("/time/cfd_step") + ": must be an integer multiple of /time/dem_step (" + number_text(*dem) +
-                 " s); got " + number_text(*cfd) + " s = " + number_text(ratio) + " DEM steps");
+      errors.add(v.where("/time/cfd_step") + ": must be an integer multiple of /time/dem_step (" + shortest_text(*dem) +
+                 " s); got " + shortest_text(*cfd) + " s = " + shortest_text(ratio) + " DEM steps");
     if (auto end = num("/time/end"); end && *end < *dem)
-      errors.add(v.where("/time/end") + ": " + number_text(*end) + " s is shorter than one DEM step (" + number_text(*dem) + " s)");
+      errors.add(v.where("/time/end") + ": " + shortest_text(*end) + " s is shorter than one DEM step (" + shortest_text(*dem) + " s)");
     for (const char* p : {"/output/snapshot_interval", "/output/series_interval", "/output/checkpoint_interval"})
       if (auto x = num(p); x && *x < *dem)
-        errors.add(v.where(p) + ": " + number_text(*x) + " s is shorter than one DEM step (" + number_text(*dem) + " s)");
+        errors.add(v.where(p) + ": " + shortest_text(*x) + " s is shorter than one DEM step (" + shortest_text(*dem) + " s)");
   }
   // Shape.
   const json::json_pointer shape_p("/particles/shape");
@@ -528,14 +508,14 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
   if (shape == "spherocylinder" && d) {
     if (!length)
       errors.add(v.where("/particles") + ": missing required key 'length' (a spherocylinder needs its total tip-to-tip length, > diameter " +
-                 number_text(mm(*d)) + " mm)");
+                 shortest_text(mm(*d)) + " mm)");
     else if (*length <= *d)
-      errors.add(v.where("/particles/length") + ": a spherocylinder needs length > diameter (" + number_text(mm(*d)) +
-                 " mm); got " + number_text(mm(*length)) + " mm (for a sphere use shape \"sphere\")");
+      errors.add(v.where("/particles/length") + ": a spherocylinder needs length > diameter (" + shortest_text(mm(*d)) +
+                 " mm); got " + shortest_text(mm(*length)) + " mm (for a sphere use shape \"sphere\")");
   }
   if (shape == "sphere" && d && length && *length != *d)
-    errors.add(v.where("/particles/length") + ": a sphere's length is its diameter (" + number_text(mm(*d)) +
-               " mm); got " + number_text(mm(*length)) + " mm; remove /particles/length");
+    errors.add(v.where("/particles/length") + ": a sphere's length is its diameter (" + shortest_text(mm(*d)) +
+               " mm); got " + shortest_text(mm(*length)) + " mm; remove /particles/length");
   // The void-fraction scheme fits the shape.
   const json::json_pointer scheme_p("/fluid/void_fraction/scheme");
   if (c.contains(scheme_p) && c.at(scheme_p).is_string()) {
@@ -552,8 +532,8 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
     for (int i = 0; i < 3; ++i) {
       const auto& s = c["domain"]["size"][i];
       if (s.is_number() && s.get<double>() <= extent) {
-        errors.add(v.where("/domain/size") + ": the column (" + number_text(s.get<double>()) + " m in " + "xyz"[i] +
-                   ") must be larger than a particle (" + number_text(extent) + " m)");
+        errors.add(v.where("/domain/size") + ": the column (" + shortest_text(s.get<double>()) + " m in " + "xyz"[i] +
+                   ") must be larger than a particle (" + shortest_text(extent) + " m)");
         break;
       }
     }
@@ -572,7 +552,7 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       errors.add(v.where("/particles/initial/list") + ": an explicit list excludes file and generate");
     if (has_list && count && init->at("list").is_array() && static_cast<double>(init->at("list").size()) != *count)
       errors.add(v.where("/particles/initial/list") + ": has " + std::to_string(init->at("list").size()) +
-                 " particles, but /particles/count is " + number_text(*count));
+                 " particles, but /particles/count is " + shortest_text(*count));
     if (has_file && !has_generate && init->at("file").is_string()) {
       const fs::path f = path_of("/particles/initial/file");
       std::error_code ec;
@@ -597,8 +577,8 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
 }
 
 std::string shape_label(const fluidbed_shape& s) {
-  if (s.kind == FLUIDBED_SHAPE_SPHERE) return "sphere d = " + number_text(mm(s.diameter)) + " mm";
-  return "spherocylinder d = " + number_text(mm(s.diameter)) + " mm, L = " + number_text(mm(s.length)) + " mm";
+  if (s.kind == FLUIDBED_SHAPE_SPHERE) return "sphere d = " + shortest_text(mm(s.diameter)) + " mm";
+  return "spherocylinder d = " + shortest_text(mm(s.diameter)) + " mm, L = " + shortest_text(mm(s.length)) + " mm";
 }
 
 //! /hydrodynamics/* against the registry: names, parameters (completed in place), creation for the shape.
@@ -707,7 +687,7 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
         for (std::size_t i = 0; i + 1 < tokens.size(); ++i) {
           walk /= tokens[i];
           if (merged.contains(walk) && !merged.at(walk).is_object() && !merged.at(walk).is_array()) {
-            errors.add("--set " + text + ": " + walk.to_string() + " is " + describe_value(merged.at(walk)) +
+            errors.add("--set " + text + ": " + walk.to_string() + " is " + json_value_description_with_length(merged.at(walk)) +
                        ", not an object, so it has no key '" + tokens[i + 1] + "'");
             ok = false;
             break;

@@ -35,19 +35,13 @@ std::string type_text(const ojson& node) {
   return join(names, " or ");
 }
 
-std::string number_text(const ojson& v) {
-  std::ostringstream s;
-  s << v.dump();
-  return s.str();
-}
-
 std::string allowed_text(const ojson& node) {
   std::vector<std::string> parts;
   const ojson& n = node.contains("items") && !node.contains("minimum") && !node.contains("exclusive_minimum") ? node.at("items") : node;
-  if (n.contains("exclusive_minimum")) parts.push_back("> " + number_text(n.at("exclusive_minimum")));
-  if (n.contains("minimum")) parts.push_back(">= " + number_text(n.at("minimum")));
-  if (n.contains("exclusive_maximum")) parts.push_back("< " + number_text(n.at("exclusive_maximum")));
-  if (n.contains("maximum")) parts.push_back("<= " + number_text(n.at("maximum")));
+  if (n.contains("exclusive_minimum")) parts.push_back("> " + n.at("exclusive_minimum").dump());
+  if (n.contains("minimum")) parts.push_back(">= " + n.at("minimum").dump());
+  if (n.contains("exclusive_maximum")) parts.push_back("< " + n.at("exclusive_maximum").dump());
+  if (n.contains("maximum")) parts.push_back("<= " + n.at("maximum").dump());
   if (node.contains("enum")) {
     std::vector<std::string> choices;
     for (const auto& c : node.at("enum")) choices.push_back(std::string("`") + c.get<std::string>() + "`");

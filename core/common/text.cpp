@@ -38,12 +38,18 @@ std::string describe(const nlohmann::json& v, bool with_length) {
   std::string text = v.dump();
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   switch (v.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::boolean: return "boolean " + text;
-    case nlohmann::json::value_t::string: return "string " + text;
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return with_length ? "an array of " + std::to_string(v.size()) : "an array";
-    default: return "number " + text;
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::boolean:
+      return "boolean " + text;
+    case nlohmann::json::value_t::string:
+      return "string " + text;
+    case nlohmann::json::value_t::object:
+      return "an object";
+    case nlohmann::json::value_t::array:
+      return with_length ? "an array of " + std::to_string(v.size()) : "an array";
+    default:
+      return "number " + text;
   }
 }
 
@@ -85,9 +91,12 @@ std::string compact_duration_text(double s) {
   if (!std::isfinite(s)) return "?";
   char buf[32];
   const auto total = static_cast<long>(s + 0.5);
-  if (total >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
-  else if (total >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", total);
+  if (total >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total % 3600) / 60);
+  else if (total >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", total);
   return buf;
 }
 

@@ -6,17 +6,12 @@
 
 #include "common/errors.hpp"
 #include "common/log.hpp"
+#include "common/text.hpp"
 #include "coupling/coupling_parts.hpp"
 #include "io/hdf5.hpp"
 
 namespace fluidbed::coupling {
 namespace {
-
-std::string g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 std::string cells_text(const fluid::Grid& grid) {
   return std::to_string(grid.nx()) + " x " + std::to_string(grid.ny()) + " x " + std::to_string(grid.nz());
@@ -79,7 +74,7 @@ class DepositionStage : public pipeline::CouplingStage {
     std::string scheme = to_string(cfg.scheme);
     if (cfg.scheme == VoidFractionScheme::satellite) scheme += " (" + std::to_string(cfg.satellites) + " slices)";
     return "deposition: " + what + " with one set of " + scheme + " weights on " + cells_text(p_->solver.grid()) +
-           " cells, eps clipped at " + g(cfg.eps_min);
+           " cells, eps clipped at " + printf_g(cfg.eps_min);
   }
 
   void initialise(ParticleStore& particles, double) override { deposit(particles); }
@@ -152,10 +147,10 @@ class FluidStage : public pipeline::CouplingStage {
   std::string describe() const override {
     const auto& c = p_->fluid_config;
     return "fluid: volume-averaged Navier-Stokes (model A) on " + cells_text(p_->solver.grid()) + " cells, dt " +
-           g(p_->cfd_step) + " s, " + fluid::to_string(c.convection) + " convection, " + fluid::to_string(c.walls) +
-           " walls, implicit drag, projection with PCG (tolerance " + g(c.pressure_tolerance) +
+           printf_g(p_->cfd_step) + " s, " + fluid::to_string(c.convection) + " convection, " + fluid::to_string(c.walls) +
+           " walls, implicit drag, projection with PCG (tolerance " + printf_g(c.pressure_tolerance) +
            "), eps time derivative: " + fluid::to_string(c.eps_time_derivative) + "; inlet " +
-           g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + g(c.ramp_time) + " s)";
+           printf_g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + printf_g(c.ramp_time) + " s)";
   }
 
   void step(ParticleStore&, double t) override {

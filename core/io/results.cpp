@@ -9,6 +9,7 @@
 #include "common/build_info.hpp"
 #include "common/errors.hpp"
 #include "common/files.hpp"
+#include "common/text.hpp"
 #include "io/state_file.hpp"
 
 namespace fluidbed::io {
@@ -138,9 +139,6 @@ std::string indexed_name(const char* stem, std::size_t index) {
   std::snprintf(buf, sizeof buf, "%s/%s_%06zu.h5", names::snapshots, stem, index);
   return buf;
 }
-
-// "0.050000000000000003" -> the shortest text that reads back to the same double.
-std::string number_text(double v) { return nlohmann::json(v).dump(); }
 
 void set_json_attribute(h5::Object& obj, const std::string& key, const nlohmann::json& v) {
   if (v.is_number_integer()) {
@@ -310,7 +308,7 @@ void ResultsFolder::write_xdmf() const {
     for (std::size_t t = 0; t < particle_times_.size(); ++t) {
       const std::string file = particle_snapshot_name(t);
       x << "   <Grid Name=\"particles_" << t << "\" GridType=\"Uniform\">\n"
-        << "    <Time Value=\"" << number_text(particle_times_[t]) << "\"/>\n"
+        << "    <Time Value=\"" << json_number_text(particle_times_[t]) << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
         << "    <Geometry GeometryType=\"XYZ\">" << item(n3, "Float", 8, file + ":/position") << "</Geometry>\n"
         << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">" << item(ns, "Int", 8, file + ":/id")
@@ -341,13 +339,13 @@ void ResultsFolder::write_xdmf() const {
     const std::string file = fluid_snapshot_name(t);
     // CoRectMesh values are listed slowest axis first: z, y, x.
     x << "   <Grid Name=\"fluid_" << t << "\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << number_text(fluid_times_[t]) << "\"/>\n"
+      << "    <Time Value=\"" << json_number_text(fluid_times_[t]) << "\"/>\n"
       << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes << "\"/>\n"
       << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-      << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">" << number_text(g.origin.z)
-      << " " << number_text(g.origin.y) << " " << number_text(g.origin.x) << "</DataItem>\n"
+      << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">" << json_number_text(g.origin.z)
+      << " " << json_number_text(g.origin.y) << " " << json_number_text(g.origin.x) << "</DataItem>\n"
       << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">"
-      << number_text(g.cell_size.z) << " " << number_text(g.cell_size.y) << " " << number_text(g.cell_size.x)
+      << json_number_text(g.cell_size.z) << " " << json_number_text(g.cell_size.y) << " " << json_number_text(g.cell_size.x)
       << "</DataItem>\n    </Geometry>\n"
       << "    <Attribute Name=\"fluid_fraction\" AttributeType=\"Scalar\" Center=\"Cell\">"
       << item(cells, "Float", 8, file + ":/fluid_fraction") << "</Attribute>\n"

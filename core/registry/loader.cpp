@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "common/build_info.hpp"
+#include "common/text.hpp"
 #include "registry/registry.hpp"
 
 #ifndef FLUIDBED_PLUGIN_INSTALL_REL
@@ -43,21 +44,6 @@ bool is_snake_case(const char* text) {
     if (!(std::islower(static_cast<unsigned char>(*c)) || std::isdigit(static_cast<unsigned char>(*c)) || *c == '_'))
       return false;
   return true;
-}
-
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> out;
-  std::string item;
-  for (char c : text) {
-    if (c == separator) {
-      out.push_back(item);
-      item.clear();
-    } else {
-      item += c;
-    }
-  }
-  out.push_back(item);
-  return out;
 }
 
 std::string text_or_empty(const char* s) { return s ? std::string(s) : std::string(); }

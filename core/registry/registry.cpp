@@ -4,10 +4,11 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+
+#include "common/text.hpp"
 
 namespace fluidbed {
 
@@ -50,30 +51,9 @@ std::vector<std::string> needs_names(std::uint32_t needs) {
   return out;
 }
 
-//! "string \"abc\"", "number 3", "null": what a value is, for type errors.
-std::string describe_value(const nlohmann::json& v) {
-  std::string text = v.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  switch (v.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::boolean: return "boolean " + text;
-    case nlohmann::json::value_t::string: return "string " + text;
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return "an array";
-    default: return "number " + text;
-  }
-}
-
-//! The shortest text that reads back to the same double.
-std::string format_number(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  return std::string(buffer, result.ptr);
-}
-
 std::string format_range(double lo, double hi) {
-  const std::string a = std::isinf(lo) ? "-inf" : format_number(lo);
-  const std::string b = std::isinf(hi) ? "inf" : format_number(hi);
+  const std::string a = std::isinf(lo) ? "-inf" : shortest_text(lo);
+  const std::string b = std::isinf(hi) ? "inf" : shortest_text(hi);
   return "[" + a + ", " + b + "]";
 }
 
@@ -188,7 +168,7 @@ nlohmann::json ModelRegistry::resolve_params(const ModelInfo& model, const nlohm
   nlohmann::json out = nlohmann::json::object();
   if (!params.is_null() && !params.is_object()) {
     errors.add(locate("") + ": expected an object of parameters of " + model.label() + ", got " +
-               describe_value(params));
+               json_value_description(params));
     return out;
   }
   std::vector<std::string> known;
@@ -209,16 +189,16 @@ nlohmann::json ModelRegistry::resolve_params(const ModelInfo& model, const nlohm
       if (type == "number" || type == "integer") {
         if (!value.is_number()) {
           errors.add(at + ": expected " + (type == "number" ? "a number" : "an integer") + ", got " +
-                     describe_value(value));
+                     json_value_description(value));
           continue;
         }
         const double v = value.get<double>();
         if (type == "integer" && (v != std::floor(v) || std::fabs(v) > 9.0e15)) {
-          errors.add(at + ": expected an integer, got " + describe_value(value));
+          errors.add(at + ": expected an integer, got " + json_value_description(value));
           continue;
         }
         if (v < schema->minimum || v > schema->maximum) {
-          errors.add(at + ": " + format_number(v) + " is outside the allowed range " +
+          errors.add(at + ": " + shortest_text(v) + " is outside the allowed range " +
                      format_range(schema->minimum, schema->maximum) +
                      (schema->units.empty() ? "" : " " + schema->units));
           continue;
@@ -229,13 +209,13 @@ nlohmann::json ModelRegistry::resolve_params(const ModelInfo& model, const nlohm
           out[key] = v;
       } else if (type == "boolean") {
         if (!value.is_boolean()) {
-          errors.add(at + ": expected true or false, got " + describe_value(value));
+          errors.add(at + ": expected true or false, got " + json_value_description(value));
           continue;
         }
         out[key] = value;
       } else if (type == "string") {
         if (!value.is_string()) {
-          errors.add(at + ": expected a string, got " + describe_value(value));
+          errors.add(at + ": expected a string, got " + json_value_description(value));
           continue;
         }
         const std::string text = value.get<std::string>();
@@ -254,7 +234,7 @@ nlohmann::json ModelRegistry::resolve_params(const ModelInfo& model, const nlohm
         out[key] = value;
       } else if (type == "object") {
         if (!value.is_object()) {
-          errors.add(at + ": expected an object, got " + describe_value(value));
+          errors.add(at + ": expected an object, got " + json_value_description(value));
           continue;
         }
         out[key] = value;  // its inner keys are the plugin's to check (at create)

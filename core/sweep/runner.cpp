@@ -432,17 +432,4 @@ std::vector<PlanLine> dry_run(const Sweep& sweep, const fs::path& out) {
   return lines;
 }
 
-std::string duration_text(double s) {
-  char buf[64];
-  if (!std::isfinite(s) || s < 0) return "?";
-  if (s >= 3.6e8) return "more than 100000 h";  // a rate near zero; the int casts below would overflow
-  if (s < 60)
-    std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 3600)
-    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  return buf;
-}
-
 }  // namespace fluidbed::sweep

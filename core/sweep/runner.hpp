@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "case/case.hpp"
+#include "common/text.hpp"
 #include "sweep/sweep.hpp"
 
 namespace fluidbed::sweep {
@@ -51,9 +52,8 @@ std::vector<std::string> case_differences(const std::filesystem::path& dir, cons
 //! use (sched_getaffinity).
 int threads_per_run(int jobs, std::optional<int> requested);
 
-//! A wall time for people: "12.3 s", "4 min 05 s", "2 h 07 min"; "?" if not finite or negative,
-//! "more than 100000 h" beyond.
-std::string duration_text(double seconds);
+//! A wall time for people: "12.3 s", "4 min 05 s", "2 h 07 min" (common/text.hpp).
+using fluidbed::duration_text;
 int available_cores();
 
 struct RunnerOptions {

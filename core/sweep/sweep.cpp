@@ -9,6 +9,7 @@
 #include "case/case.hpp"
 #include "common/errors.hpp"
 #include "common/files.hpp"
+#include "common/text.hpp"
 
 namespace fluidbed::sweep {
 namespace {
@@ -41,12 +42,6 @@ std::string type_name(const ojson& v) {
   if (v.is_string()) return "a string";
   if (v.is_array()) return "an array";
   return "an object";
-}
-
-std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 // Text of a swept value inside a run name: numbers as JSON writes them (1.6, 2.0), strings as they are.
@@ -411,7 +406,7 @@ class Reader {
     }
     const double x = v.get<double>();
     if (zero_allowed ? x < minimum : x <= minimum)
-      error(pointer, std::string("must be ") + (zero_allowed ? "at least " : "greater than ") + number_text(minimum) +
+      error(pointer, std::string("must be ") + (zero_allowed ? "at least " : "greater than ") + printf_g(minimum) +
                          ", got " + v.dump());
   }
 

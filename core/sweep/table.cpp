@@ -6,6 +6,7 @@
 
 #include "common/errors.hpp"
 #include "common/files.hpp"
+#include "common/text.hpp"
 #include "io/hdf5.hpp"
 #include "io/results.hpp"
 
@@ -63,12 +64,7 @@ std::pair<std::optional<double>, std::optional<double>> bed_heights(const fs::pa
   }
 }
 
-std::string fmt(const ojson& v, const char* format) {
-  if (!v.is_number()) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v.get<double>());
-  return buf;
-}
+std::string fmt(const ojson& v, const char* format) { return v.is_number() ? printf_text(format, v.get<double>()) : "—"; }
 
 std::string duration(const ojson& v) { return v.is_number() ? duration_text(v.get<double>()) : "—"; }
 

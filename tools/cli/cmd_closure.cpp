@@ -10,28 +10,19 @@
 #include <iostream>
 #include <numbers>
 #include <random>
-#include <sstream>
 
 #include <spdlog/spdlog.h>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "common/build_info.hpp"
+#include "common/text.hpp"
 #include "registry/drag_model.hpp"
 #include "registry/registry.hpp"
 
 namespace fluidbed::cli {
 
 namespace {
-
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, separator)) out.push_back(item);
-  if (!text.empty() && text.back() == separator) out.emplace_back();
-  return out;
-}
 
 //! "sphere:D" or "spherocylinder:D:L" (metres).
 fluidbed_shape parse_shape(const std::string& text, const std::string& where) {
