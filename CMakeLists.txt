@@ -70,6 +70,8 @@ set_target_properties(fluidbed_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
 install(TARGETS fluidbed_plugin_sdk EXPORT fluidbedTargets)
 install(FILES plugins/include/fluidbed/plugin_abi.h plugins/include/fluidbed/plugin_sdk.hpp
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/fluidbed")
+install(FILES closures/include/fluidbed/closures/geometry.hpp  # plugin_sdk.hpp's volume-equivalent diameter
+        DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/fluidbed/closures")
 install(EXPORT fluidbedTargets NAMESPACE fluidbed:: DESTINATION "${FLUIDBED_CMAKE_INSTALL_DIR}")
 configure_package_config_file(plugins/cmake/fluidbedConfig.cmake.in "${CMAKE_CURRENT_BINARY_DIR}/fluidbedConfig.cmake"
   INSTALL_DESTINATION "${FLUIDBED_CMAKE_INSTALL_DIR}"

@@ -95,14 +95,6 @@ std::uint32_t Hydrodynamics::needs() const noexcept {
   return n & ~(static_cast<std::uint32_t>(FLUIDBED_NEEDS_VOIDAGE_MODEL) | FLUIDBED_NEEDS_REYNOLDS);
 }
 
-double volume_equivalent_diameter(const fluidbed_shape& shape) noexcept {
-  if (shape.kind == FLUIDBED_SHAPE_SPHERE) return shape.diameter;
-  // V = pi d^2/4 (L - d) + pi d^3/6 (docs/closures.md §0), d_v = (6 V / pi)^(1/3).
-  const double d = shape.diameter;
-  const double volume = std::numbers::pi * d * d / 4.0 * (shape.length - d) + std::numbers::pi * d * d * d / 6.0;
-  return std::cbrt(6.0 * volume / std::numbers::pi);
-}
-
 double incidence_angle_deg(const double* u, const double* w) noexcept {
   const double cx = u[1] * w[2] - u[2] * w[1];
   const double cy = u[2] * w[0] - u[0] * w[2];

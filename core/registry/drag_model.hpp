@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <fluidbed/plugin_sdk.hpp>
+
 #include "registry/registry.hpp"
 
 namespace fluidbed {
@@ -65,8 +67,9 @@ struct Hydrodynamics {
   bool empty() const noexcept { return !drag && !lift && !torque; }
 };
 
-//! The volume-equivalent diameter d_v = (6 V / pi)^(1/3) of a shape [m] (docs/closures.md §0).
-double volume_equivalent_diameter(const fluidbed_shape& shape) noexcept;
+//! The volume-equivalent diameter d_v = (6 V / pi)^(1/3) of a shape [m] (docs/closures.md §0): the SDK's,
+//! which the plugins use too.
+using sdk::volume_equivalent_diameter;
 
 //! Angle between axis u and slip w folded into [0, 90] degrees, atan2(|u x w|, |u . w|) (docs/closures.md §0).
 double incidence_angle_deg(const double* axis, const double* slip) noexcept;

@@ -26,13 +26,7 @@ namespace {  // keep everything but the entry symbol private to this library
 
 using fluidbed::sdk::at;
 
-//! Volume-equivalent diameter d_v = (6 V / pi)^(1/3) [m]; V = pi d^2/4 (L - d) + pi d^3/6.
-double volume_equivalent_diameter(const fluidbed_shape& s) {
-  if (s.kind == FLUIDBED_SHAPE_SPHERE) return s.diameter;
-  const double d = s.diameter;
-  const double volume = std::numbers::pi * d * d / 4.0 * (s.length - d) + std::numbers::pi * d * d * d / 6.0;
-  return std::cbrt(6.0 * volume / std::numbers::pi);
-}
+using fluidbed::sdk::volume_equivalent_diameter;  // d_v = (6 V / pi)^(1/3) [m] of the shape
 
 class ExampleStokes {
  public:

@@ -13,6 +13,7 @@
 //     FLUIDBED_PLUGIN_MODELS(&kMyDrag, &kOther)
 #pragma once
 
+#include <fluidbed/closures/geometry.hpp>
 #include <fluidbed/plugin_abi.h>
 
 #include <nlohmann/json.hpp>
@@ -57,6 +58,14 @@ inline const fluidbed_host*& host_slot() noexcept {
 inline void log(int level, const std::string& message) noexcept {
   const fluidbed_host* host = detail::host_slot();
   if (host && host->log) host->log(host->context, level, message.c_str());
+}
+
+//! The volume-equivalent diameter d_v = (6 V / pi)^(1/3) of a shape [m] (docs/closures.md §0): d for a
+//! sphere, closures::volume_equivalent_diameter(d, L) for a spherocylinder. The one place the C-ABI
+//! shape is turned into d_v, for plugins and the kernel alike.
+inline double volume_equivalent_diameter(const fluidbed_shape& shape) noexcept {
+  if (shape.kind == FLUIDBED_SHAPE_SPHERE) return shape.diameter;
+  return closures::volume_equivalent_diameter(shape.diameter, shape.length);
 }
 
 //! Strided element access into batch arrays.

@@ -13,12 +13,7 @@ namespace {
 
 using fluidbed::sdk::at;
 
-double volume_equivalent_diameter(const fluidbed_shape& s) {
-  if (s.kind == FLUIDBED_SHAPE_SPHERE) return s.diameter;
-  const double v = std::numbers::pi * s.diameter * s.diameter / 4.0 * (s.length - s.diameter) +
-                   std::numbers::pi * s.diameter * s.diameter * s.diameter / 6.0;
-  return std::cbrt(6.0 * v / std::numbers::pi);
-}
+using fluidbed::sdk::volume_equivalent_diameter;
 
 // drag test_stokes: beta = scale * 3 pi mu d_v s, Re = rho d_v s |w| / mu, s = eps_f (superficial) or 1.
 // Outside validity: Re > 1 (the Stokes regime).
