@@ -40,7 +40,9 @@ using Block = cl::Block<kWidth>;
 
 [[noreturn]] inline void fail(const std::string& message) { throw std::runtime_error(message); }
 
-inline std::string format_number(double v) {
+//! printf's "%.17g": every double reads back exactly. The kernel's formats (core/common/text.hpp) are
+//! in a library a plugin cannot link (docs/plugins.md), and no kernel message uses this one.
+inline std::string printf_17g(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
@@ -91,8 +93,8 @@ inline double number_param(const nlohmann::json& params, const char* key, double
   if (!v.is_number()) fail(std::string("params/") + key + ": expected a number, got " + v.dump());
   const double x = v.get<double>();
   if (!(x >= lo && x <= hi))
-    fail(std::string("params/") + key + ": " + format_number(x) + " is outside [" + format_number(lo) + ", " +
-         format_number(hi) + "]");
+    fail(std::string("params/") + key + ": " + printf_17g(x) + " is outside [" + printf_17g(lo) + ", " +
+         printf_17g(hi) + "]");
   return x;
 }
 
@@ -198,11 +200,11 @@ inline std::string describe(const fluidbed_shape& s) {
 inline cl::ParticleShape particle_shape(const fluidbed_shape& s) {
   if (s.kind != FLUIDBED_SHAPE_SPHERE && s.kind != FLUIDBED_SHAPE_SPHEROCYLINDER)
     fail("shape: unknown kind " + std::to_string(s.kind) + "; valid: sphere (0), spherocylinder (1)");
-  if (!(std::isfinite(s.diameter) && s.diameter > 0)) fail("shape: diameter must be positive and finite, got " + format_number(s.diameter));
+  if (!(std::isfinite(s.diameter) && s.diameter > 0)) fail("shape: diameter must be positive and finite, got " + printf_17g(s.diameter));
   if (s.kind == FLUIDBED_SHAPE_SPHERE) return cl::ParticleShape::make_sphere(s.diameter);
   if (!(std::isfinite(s.length) && s.length >= s.diameter))
-    fail("shape: a spherocylinder's total length must be finite and at least its diameter, got L=" + format_number(s.length) +
-         " m for d=" + format_number(s.diameter) + " m");
+    fail("shape: a spherocylinder's total length must be finite and at least its diameter, got L=" + printf_17g(s.length) +
+         " m for d=" + printf_17g(s.diameter) + " m");
   return cl::ParticleShape::make_spherocylinder(s.diameter, s.length);
 }
 
@@ -227,9 +229,9 @@ struct InputUse {
 
 inline cl::FluidProperties fluid_of(const fluidbed_batch& b) {
   if (!(std::isfinite(b.fluid_density) && b.fluid_density > 0))
-    fail("batch: fluid_density must be positive and finite, got " + format_number(b.fluid_density));
+    fail("batch: fluid_density must be positive and finite, got " + printf_17g(b.fluid_density));
   if (!(std::isfinite(b.fluid_viscosity) && b.fluid_viscosity > 0))
-    fail("batch: fluid_viscosity must be positive and finite, got " + format_number(b.fluid_viscosity));
+    fail("batch: fluid_viscosity must be positive and finite, got " + printf_17g(b.fluid_viscosity));
   return {b.fluid_density, b.fluid_viscosity};
 }
 
@@ -253,7 +255,7 @@ inline std::string vector_text(const double* v) {
   }
   if (use.fluid_fraction) {
     const double e = *sdk::at(b.fluid_fraction, b.fluid_fraction_stride, i);
-    fail("particle " + std::to_string(i) + ": fluid_fraction = " + format_number(e) +
+    fail("particle " + std::to_string(i) + ": fluid_fraction = " + printf_17g(e) +
          (std::isfinite(e) ? " is outside (0, 1]" : " is not finite; it must lie in (0, 1]"));
   }
   fail("particle " + std::to_string(i) + ": invalid input");
@@ -357,7 +359,7 @@ inline void check_batch(const fluidbed_batch& b, const fluidbed_result& r, const
 
 [[noreturn]] __attribute__((noinline, cold)) inline void bad_output(const fluidbed_batch& b, std::size_t i, const char* what,
                                                                      double value) {
-  fail("particle " + std::to_string(i) + ": " + what + " = " + format_number(value) +
+  fail("particle " + std::to_string(i) + ": " + what + " = " + printf_17g(value) +
        " is not finite (the inputs overflow the formula)" +
        (b.slip ? ": slip = " + vector_text(sdk::at(b.slip, b.slip_stride, i)) : std::string()));
 }
@@ -445,9 +447,9 @@ __attribute__((flatten)) void evaluate_voidage(const Kernel& kernel, const fluid
       for (int j = 0; j < lanes; ++j) {
         const std::size_t i = start + j;
         if (!(std::isfinite(re[j]) && re[j] >= 0))
-          fail("particle " + std::to_string(i) + ": reynolds = " + format_number(re[j]) + " must be finite and >= 0");
+          fail("particle " + std::to_string(i) + ": reynolds = " + printf_17g(re[j]) + " must be finite and >= 0");
         if (!(eps[j] > 0.0 && eps[j] <= 1.0))
-          fail("particle " + std::to_string(i) + ": fluid_fraction = " + format_number(eps[j]) +
+          fail("particle " + std::to_string(i) + ": fluid_fraction = " + printf_17g(eps[j]) +
                (std::isfinite(eps[j]) ? " is outside (0, 1]" : " is not finite; it must lie in (0, 1]"));
       }
     }
