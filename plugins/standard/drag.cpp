@@ -6,7 +6,7 @@
 //   sanjeevi_padding_mp  multi-particle (AR-4), no voidage model
 //   gidaspow             Ergun / Wen-Yu (spheres), no voidage model
 // Each is a thin adapter from a closures/ kernel to the ABI.
-#include "standard_plugin.hpp"
+#include "standard_models.hpp"
 
 namespace fluidbed::standard {
 namespace {
@@ -16,23 +16,11 @@ namespace {
 class HoelzerSommerfeld {
  public:
   HoelzerSommerfeld(const nlohmann::json& params, const fluidbed_shape& shape)
-      : kernel_(make(params, shape)), use_{!kernel_.shape().sphere, true} {}
+      : kernel_(make_hoelzer_sommerfeld_drag(params, shape)), use_{!kernel_.shape().sphere, true} {}
 
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_drag(kernel_, use_, b, r); }
 
  private:
-  static cl::HoelzerSommerfeldDrag make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"voidage", "reynolds", "newton_term_log", "lengthwise_area"});
-    string_param(params, "voidage", "di_felice", {});
-    cl::HoelzerSommerfeldOptions options;
-    options.newton_log = string_param(params, "newton_term_log", "decadic", {"decadic", "natural"}) == "decadic"
-                             ? cl::NewtonLog::decadic
-                             : cl::NewtonLog::natural;
-    options.lengthwise_area = string_param(params, "lengthwise_area", "cosine", {"cosine", "exact_mean"}) == "cosine"
-                                  ? cl::LengthwiseArea::cosine
-                                  : cl::LengthwiseArea::exact_mean;
-    return cl::HoelzerSommerfeldDrag(particle_shape(shape), reynolds_param(params, "superficial"), options);
-  }
   cl::HoelzerSommerfeldDrag kernel_;
   InputUse use_;
 };
@@ -63,18 +51,11 @@ const fluidbed_model_desc kHoelzerSommerfeld = sdk::describe<HoelzerSommerfeld>(
 
 class SanjeeviPaddingSp {
  public:
-  SanjeeviPaddingSp(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  SanjeeviPaddingSp(const nlohmann::json& params, const fluidbed_shape& shape)
+      : kernel_(make_sanjeevi_padding_sp_drag(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_drag(kernel_, {true, true}, b, r); }
 
  private:
-  static cl::SanjeeviSingleParticleDrag make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"voidage", "reynolds", "coefficients", "allow_any_shape"});
-    string_param(params, "voidage", "di_felice", {});
-    cl::SanjeeviDragTable table;
-    const bool overridden = read_table2(params, false, table);
-    return cl::SanjeeviSingleParticleDrag(ar4_shape(shape, bool_param(params, "allow_any_shape", false), overridden),
-                                          reynolds_param(params, "superficial"), table);
-  }
   cl::SanjeeviSingleParticleDrag kernel_;
 };
 
@@ -102,17 +83,11 @@ const fluidbed_model_desc kSanjeeviSp = sdk::describe<SanjeeviPaddingSp>({
 
 class SanjeeviPaddingMp {
  public:
-  SanjeeviPaddingMp(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  SanjeeviPaddingMp(const nlohmann::json& params, const fluidbed_shape& shape)
+      : kernel_(make_sanjeevi_padding_mp_drag(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_drag(kernel_, {true, true}, b, r); }
 
  private:
-  static cl::SanjeeviMultiParticleDrag make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"reynolds", "coefficients", "allow_any_shape"});
-    cl::SanjeeviDragTable table;
-    const bool overridden = read_table2(params, true, table);
-    return cl::SanjeeviMultiParticleDrag(ar4_shape(shape, bool_param(params, "allow_any_shape", false), overridden),
-                                         reynolds_param(params, "superficial"), table);
-  }
   cl::SanjeeviMultiParticleDrag kernel_;
 };
 
@@ -138,14 +113,10 @@ const fluidbed_model_desc kSanjeeviMp = sdk::describe<SanjeeviPaddingMp>({
 
 class Gidaspow {
  public:
-  Gidaspow(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  Gidaspow(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make_gidaspow_drag(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_drag(kernel_, {false, true}, b, r); }
 
  private:
-  static cl::GidaspowDrag make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"switch_fluid_fraction"});
-    return cl::GidaspowDrag(particle_shape(shape), number_param(params, "switch_fluid_fraction", 0.8, 0.0, 1.0));
-  }
   cl::GidaspowDrag kernel_;
 };
 

@@ -3,24 +3,17 @@
 // fluidbed_standard_lift: shape-induced lift of the AR-4 spherocylinder (docs/closures.md §4-§6, §9).
 //   zastawny             F_L = 1/2 C_L(Re, phi) rho_f (pi/4) d_v^2 |w|^2 e_L, Table 3 coefficients
 //   sanjeevi_padding_mp  F_L = 3 pi mu_f d_v (Fbar_D,90 - Fbar_D,0) sin phi cos phi s |w| e_L
-#include "standard_plugin.hpp"
+#include "standard_models.hpp"
 
 namespace fluidbed::standard {
 namespace {
 
 class ZastawnyLift {
  public:
-  ZastawnyLift(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  ZastawnyLift(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make_zastawny_lift(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_vector(kernel_, {true, true}, "force", b, r); }
 
  private:
-  static cl::ZastawnyModel make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"reynolds", "coefficients", "allow_any_shape"});
-    cl::ZastawnyCoefficients k = cl::kZastawnyLiftTable3;
-    const bool overridden = read_table3(params, 'b', k);
-    return cl::ZastawnyModel(cl::ZastawnyKind::lift, ar4_shape(shape, bool_param(params, "allow_any_shape", false), overridden),
-                             reynolds_param(params, "interstitial"), k);
-  }
   cl::ZastawnyModel kernel_;
 };
 
@@ -43,17 +36,11 @@ const fluidbed_model_desc kZastawny = sdk::describe<ZastawnyLift>({
 
 class SanjeeviPaddingMpLift {
  public:
-  SanjeeviPaddingMpLift(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  SanjeeviPaddingMpLift(const nlohmann::json& params, const fluidbed_shape& shape)
+      : kernel_(make_sanjeevi_padding_mp_lift(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_vector(kernel_, {true, true}, "force", b, r); }
 
  private:
-  static cl::SanjeeviMultiParticleLift make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"reynolds", "coefficients", "allow_any_shape"});
-    cl::SanjeeviDragTable table;
-    const bool overridden = read_table2(params, true, table);
-    return cl::SanjeeviMultiParticleLift(ar4_shape(shape, bool_param(params, "allow_any_shape", false), overridden),
-                                         reynolds_param(params, "superficial"), table);
-  }
   cl::SanjeeviMultiParticleLift kernel_;
 };
 

@@ -4,24 +4,17 @@
 //   zastawny             T = 1/2 C_T(Re, phi) rho_f (pi/8) d_v^3 |w|^2 e_T, Table 3 coefficients
 //   sanjeevi_padding_mp  T = 2 pi mu_f d_v^2 T_P,mag sin phi cos phi s |w| e_T, Table 4, with
 //                        T_p,isol = (Re/16) C_T^Zastawny(Re, 45 deg) (docs/closures.md §4 decision)
-#include "standard_plugin.hpp"
+#include "standard_models.hpp"
 
 namespace fluidbed::standard {
 namespace {
 
 class ZastawnyTorque {
  public:
-  ZastawnyTorque(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  ZastawnyTorque(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make_zastawny_torque(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_vector(kernel_, {true, true}, "torque", b, r); }
 
  private:
-  static cl::ZastawnyModel make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"reynolds", "coefficients", "allow_any_shape"});
-    cl::ZastawnyCoefficients k = cl::kZastawnyTorqueTable3;
-    const bool overridden = read_table3(params, 'c', k);
-    return cl::ZastawnyModel(cl::ZastawnyKind::torque, ar4_shape(shape, bool_param(params, "allow_any_shape", false), overridden),
-                             reynolds_param(params, "interstitial"), k);
-  }
   cl::ZastawnyModel kernel_;
 };
 
@@ -45,17 +38,11 @@ const fluidbed_model_desc kZastawny = sdk::describe<ZastawnyTorque>({
 
 class SanjeeviPaddingMpTorque {
  public:
-  SanjeeviPaddingMpTorque(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make(params, shape)) {}
+  SanjeeviPaddingMpTorque(const nlohmann::json& params, const fluidbed_shape& shape)
+      : kernel_(make_sanjeevi_padding_mp_torque(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_vector(kernel_, {true, true}, "torque", b, r); }
 
  private:
-  static cl::SanjeeviMultiParticleTorque make(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {"reynolds", "coefficients", "allow_any_shape"});
-    cl::SanjeeviTorqueCoefficients k;
-    const bool overridden = read_table4(params, k);
-    return cl::SanjeeviMultiParticleTorque(ar4_shape(shape, bool_param(params, "allow_any_shape", false), overridden),
-                                           reynolds_param(params, "superficial"), k);
-  }
   cl::SanjeeviMultiParticleTorque kernel_;
 };
 

@@ -5,18 +5,18 @@
 // parameter on the same batch (inputs: the drag model's Re and eps_f) and multiplies beta by f.
 //   di_felice  f = eps_f^(2 - chi(Re))
 //   none       f = 1
-#include "standard_plugin.hpp"
+#include "standard_models.hpp"
 
 namespace fluidbed::standard {
 namespace {
 
 class DiFelice {
  public:
-  DiFelice(const nlohmann::json& params, const fluidbed_shape& shape) {
-    check_keys(params, {});
-    particle_shape(shape);
-  }
-  void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_voidage(cl::DiFeliceVoidage{}, b, r); }
+  DiFelice(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make_di_felice_voidage(params, shape)) {}
+  void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_voidage(kernel_, b, r); }
+
+ private:
+  cl::DiFeliceVoidage kernel_;
 };
 
 const fluidbed_model_desc kDiFelice = sdk::describe<DiFelice>({

@@ -3,7 +3,9 @@
 # and the SIMD-block instantiation against the scalar one.
 fluidbed_add_test_suite(closures
   SOURCES test_reference_tables.cpp test_documented_values.cpp test_simd.cpp
-  LIBRARIES fluidbed::closures nlohmann_json::nlohmann_json)
+  LIBRARIES fluidbed::closures fluidbed::plugin_sdk nlohmann_json::nlohmann_json)
+# closure_kernels.hpp builds each kernel with the plugins' construction functions (standard_models.hpp).
+target_include_directories(test_closures PRIVATE ${PROJECT_SOURCE_DIR}/plugins/standard)
 
 # Speed of the closures (a benchmark, not a test: it prints ns/particle and asserts nothing). Run
 # it directly, or as the ctest "closures_bench" (labels bench and long, so outside the default suite).
