@@ -8,3 +8,12 @@ set_tests_properties(repo:readme_commands_executable PROPERTIES LABELS repo)
 add_test(NAME repo:citations_resolve
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo:citations_resolve PROPERTIES LABELS repo)
+
+# Every tracked C++ file is formatted as .clang-format says (clang-format 14, installed by tools/setup.sh;
+# exit 77, a skip, where it is missing). Label "format" (ctest -L format / -LE format); disabled, so
+# reported as "Not Run", while FLUIDBED_CHECK_FORMAT is OFF.
+add_test(NAME repo:format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo:format PROPERTIES LABELS "repo;format" SKIP_RETURN_CODE 77)
+if(NOT FLUIDBED_CHECK_FORMAT)
+  set_tests_properties(repo:format PROPERTIES DISABLED TRUE)
+endif()
