@@ -10,7 +10,7 @@
 #include <random>
 
 #include "common/errors.hpp"
-#include "dem/bed.hpp"
+#include "dem/bed_generator.hpp"
 #include "dem/engine.hpp"
 #include "dem/state_io.hpp"
 #include "io/state_file.hpp"

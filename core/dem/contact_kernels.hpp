@@ -1,5 +1,5 @@
 #pragma once
-// The response of one contact (numerics.md §4.3-4.5), shared by the pair and wall loops of the
+// The response of one contact (docs/numerics.md §4.3-4.5), shared by the pair and wall loops of the
 // engine and by tests. Header-only so that it inlines into the templated loops.
 //   F_n = k_n delta + gamma_n v_n (v_n > 0 approaching), optionally clamped at >= 0;
 //   tangential spring: the old displacement is turned into the current tangent plane keeping

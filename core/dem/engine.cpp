@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/errors.hpp"
+#include "common/text.hpp"
 #include "dem/engine_impl.hpp"
 
 // The engine's parts (docs/dem.md): neighbour_list.cpp (cells, rebuild, thread ranges),
@@ -18,12 +19,6 @@
 namespace fluidbed::dem {
 
 namespace {
-
-std::string format_g(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
 
 //! The store's consistency (InputError naming every problem); adds missing force accumulators.
 void check_store(const Parameters& params, ParticleStore& store) {
@@ -189,8 +184,8 @@ std::string Engine::describe() const {
       c.friction, c.wall_friction, c.limit_normal_force ? ", F_n >= 0" : "",
       c.rolling_model == RollingModel::none
           ? "none"
-          : (to_string(c.rolling_model) + " mu_r " + format_g(c.rolling_friction) + " (wall " +
-             format_g(c.wall_rolling_friction) + ")")
+          : (to_string(c.rolling_model) + " mu_r " + printf_g(c.rolling_friction) + " (wall " +
+             printf_g(c.wall_rolling_friction) + ")")
                 .c_str(),
       e.scene.hydro ? "drag (Crank-Nicolson) + frozen force and torque" : "none", threads.c_str());
   return text;

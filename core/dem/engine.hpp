@@ -2,7 +2,7 @@
 // The DEM engine: spheres or spherocylinders in the column [0,Lx]x[0,Ly]x[0,Lz] with four side
 // walls and the bottom plate (z = 0); the top is open and particles above it are counted.
 //
-// Per step (velocity Verlet, as LIGGGHTS fix nve/sphere; numerics.md §4.6):
+// Per step (velocity Verlet, as LIGGGHTS fix nve/sphere; docs/numerics.md §4.6):
 //   1. half kick v += dt/2 a, drift x += dt v (rods: L += dt/2 T, axis turned about L/I_t),
 //   2. neighbour list rebuilt when some point of some axis moved more than skin/2 (§5),
 //   3. contact forces and torques (pairs from the half list, then walls),

@@ -1,5 +1,5 @@
 #pragma once
-// Integration (private to core/dem): velocity Verlet as LIGGGHTS fix nve/sphere (numerics.md
+// Integration (private to core/dem): velocity Verlet as LIGGGHTS fix nve/sphere (docs/numerics.md
 // §4.6; rods: space-frame angular momentum and axis), the Crank-Nicolson drag of the
 // hydrodynamic terms in every half kick, the skin criterion and the finiteness guard; and the
 // assembly of one step from the stages a scene needs (select_kernels).

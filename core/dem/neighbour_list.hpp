@@ -1,5 +1,5 @@
 #pragma once
-// The engine's neighbour list (private to core/dem; docs/dem.md "Neighbours", numerics.md §5):
+// The engine's neighbour list (private to core/dem; docs/dem.md "Neighbours", docs/numerics.md §5):
 // linked cells over the column, the particles re-sorted by (cell, id) at every rebuild, a half
 // list of pairs in CSR form (each pair once, partner j > i, rows ascending) and the wall
 // candidates of every particle (rods: per cap). The contact histories stored per list entry are

@@ -1,5 +1,5 @@
 #pragma once
-// Closest points of two line segments (the axes of two spherocylinders), numerics.md §4.1 after
+// Closest points of two line segments (the axes of two spherocylinders), docs/numerics.md §4.1 after
 // Vega & Lago (1994), made robust: both candidate edges of the parameter rectangle are tried and
 // the shorter kept (exact for the convex quadratic on a rectangle), and near-parallel axes
 // (D = 1 - (u_i.u_j)^2 <= 1e-10) take the midpoint of the overlap of their projections, which is

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace fluidbed::fluid {
 namespace {
@@ -38,12 +39,6 @@ inline double face_value(double F, double aa, double a, double b, double bb) {
   return F >= 0.0 ? a + 0.5 * limited<C>(a - aa, b - a) : b + 0.5 * limited<C>(b - bb, a - b);
 }
 
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(4);
-  s << x;
-  return s.str();
-}
 
 }  // namespace
 
@@ -114,7 +109,7 @@ void Solver::set_exchange(const Exchange& ex) {
       const int i = int(c % grid_.nx()), j = int((c / grid_.nx()) % grid_.ny()),
                 kk = int(c / (grid_.nx() * grid_.ny()));
       throw RunError("fluid exchange: cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
-                     std::to_string(kk) + "): eps = " + fmt(e) + ", K = " + fmt(k) +
+                     std::to_string(kk) + "): eps = " + printf_g(e, 4) + ", K = " + printf_g(k, 4) +
                      " (need 0 < eps <= 1, K >= 0 and finite S, f_exp); check the deposition and the drag closure");
     }
     eps_new_[c] = e;
@@ -832,13 +827,13 @@ void Solver::measure(double dt, double t_new, double inlet) {
     const char* lattice[3] = {"x", "y", "z"};
     const double vel = velocity(cfl_axis)[cfl_face];
     std::ostringstream msg;
-    msg << "fluid step to t = " << fmt(t_new) << " s: ";
+    msg << "fluid step to t = " << printf_g(t_new, 4) << " s: ";
     if (std::isfinite(vel))
-      msg << "CFL number " << fmt(cfl) << " exceeds /fluid/max_cfl = " << fmt(config_.max_cfl);
+      msg << "CFL number " << printf_g(cfl, 4) << " exceeds /fluid/max_cfl = " << printf_g(config_.max_cfl, 4);
     else
       msg << "non-finite velocity";
     msg << " at " << lattice[cfl_axis] << "-face (" << i << ", " << j << ", " << k << ") where " << names[cfl_axis]
-        << " = " << fmt(vel) << " m/s (dt = " << fmt(dt) << " s, h = " << fmt(g.spacing(cfl_axis))
+        << " = " << printf_g(vel, 4) << " m/s (dt = " << printf_g(dt, 4) << " s, h = " << printf_g(g.spacing(cfl_axis), 4)
         << " m); reduce /time/cfd_step, or check the exchange terms and the inlet";
     throw RunError(msg.str());
   }
@@ -859,12 +854,12 @@ void Solver::step(double dt, double t) {
   diag_.flux_scale = reference;
   diag_.pcg_residual = res.residual;
   if (!res.finite)
-    throw RunError("fluid step to t = " + fmt(t_new) +
+    throw RunError("fluid step to t = " + printf_g(t_new, 4) +
                    " s: the pressure solve met a non-finite value; check the exchange terms (K, S) and the time step");
   if (!res.converged)
-    throw RunError("fluid step to t = " + fmt(t_new) + " s: the pressure solve did not converge in " +
-                   std::to_string(res.iterations) + " iterations (relative residual " + fmt(res.residual) +
-                   ", /fluid/pressure/tolerance = " + fmt(config_.pressure_tolerance) +
+    throw RunError("fluid step to t = " + printf_g(t_new, 4) + " s: the pressure solve did not converge in " +
+                   std::to_string(res.iterations) + " iterations (relative residual " + printf_g(res.residual, 4) +
+                   ", /fluid/pressure/tolerance = " + printf_g(config_.pressure_tolerance, 4) +
                    "); raise /fluid/pressure/max_iterations or check the state");
   correct();
   update_fluxes(inlet);

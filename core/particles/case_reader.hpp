@@ -1,7 +1,7 @@
 #pragma once
 // The case's particle block (docs/case-reference.md, /particles/*): shape, material, count and an
 // explicit particle list, read from a validated Case (core/case: the schema holds every default
-// and range). The bed generator (dem/bed.hpp) and the particle-state file (core/io) provide the
+// and range). The bed generator (dem/bed_generator.hpp) and the particle-state file (core/io) provide the
 // other ways to fill positions.
 #include <cstddef>
 

@@ -4,7 +4,7 @@
 
 #include "common/errors.hpp"
 #include "common/log.hpp"
-#include "dem/bed.hpp"
+#include "dem/bed_generator.hpp"
 #include "dem/state_io.hpp"
 #include "io/sha256.hpp"
 #include "io/state_file.hpp"
@@ -36,7 +36,7 @@ void check_matches(const ParticleBlock& block, const ParticleStore& s, const std
   errors.throw_if_any();
 }
 
-// Runs the generator of dem/bed.hpp with the case's contact law, the settled histories kept.
+// Runs the generator of dem/bed_generator.hpp with the case's contact law, the settled histories kept.
 InitialBed generate(const Case& c, int threads) {
   const ParticleBlock block = read_particle_block(c);
   InitialBed bed;

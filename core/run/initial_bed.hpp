@@ -4,7 +4,7 @@
 //   file      a particle-state file (io/state_file.hpp), relative to the case file that sets it;
 //             it must hold the case's count, shape, size and density. A /dem group in it (contact
 //             histories of a settled bed, dem/state_io.hpp layout) is continued from.
-//   generate  the bed generator (dem/bed.hpp); with `file` the file is a cache: loaded if
+//   generate  the bed generator (dem/bed_generator.hpp); with `file` the file is a cache: loaded if
 //             present, else generated and written there (with its contact histories).
 #include <nlohmann/json.hpp>
 #include <optional>

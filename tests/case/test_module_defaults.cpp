@@ -6,7 +6,7 @@
 
 #include "case/case.hpp"
 #include "coupling/deposition.hpp"
-#include "dem/bed.hpp"
+#include "dem/bed_generator.hpp"
 #include "dem/parameters.hpp"
 #include "fluid/config.hpp"
 #include "particles/case_reader.hpp"

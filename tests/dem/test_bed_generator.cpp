@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-#include "dem/bed.hpp"
+#include "dem/bed_generator.hpp"
 #include "helpers.hpp"
 
 using namespace fluidbed;

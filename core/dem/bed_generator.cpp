@@ -1,4 +1,4 @@
-#include "dem/bed.hpp"
+#include "dem/bed_generator.hpp"
 
 #include <spdlog/spdlog.h>
 

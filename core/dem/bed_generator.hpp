@@ -60,7 +60,7 @@ struct BedReport {
   double max_speed = 0.0;             //!< at the end of settling [m/s]
   double kinetic_energy_per_particle = 0.0;  //!< [J]
   double contacts_per_particle = 0.0;
-  int quenches = 0;                   //!< velocities zeroed because only rattlers still moved (see bed.cpp)
+  int quenches = 0;                   //!< velocities zeroed because only rattlers still moved (see bed_generator.cpp)
   double wall_time = 0.0;             //!< [s]
   BedGeometry geometry;
   nlohmann::json to_json() const;     //!< provenance for the particle-state file
