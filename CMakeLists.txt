@@ -18,7 +18,7 @@ option(FLUIDBED_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FLUIDBED_WERROR "Treat warnings as errors" OFF)
 # The ctest test repo:format (tools/check_format.sh, label "format") runs only when ON; OFF until the
 # tree has been formatted with .clang-format once.
-option(FLUIDBED_CHECK_FORMAT "Run the clang-format check (ctest repo:format) in the test suite" OFF)
+option(FLUIDBED_CHECK_FORMAT "Run the clang-format check (ctest repo:format) in the test suite" ON)
 
 # Instruction set. AVX2+FMA (x86-64-v3) when this CPU has it: the closure batches and the DEM
 # pair loop vectorise. Never -ffast-math: it removes NaN checks and changes exp/log edge cases.

@@ -21,9 +21,9 @@ struct OrientationStats {
   double bin_width_deg = 0.0;
   std::vector<double> angle_histogram;  //!< fraction of rods per bin [k w, (k+1) w) of theta, the last bin closed at 90
   double mean_abs_cos = 0.0;            //!< <|cos theta|>: 1 all vertical, 0.5 isotropic, 0 all horizontal
-  double vertical_order = 0.0;          //!< <P2(cos theta)> = <(3 cos^2 theta - 1)/2>: 1 vertical, 0 isotropic, -0.5 horizontal
-  double nematic_order = 0.0;           //!< largest eigenvalue of Q = <(3 a a^T - I)/2>: 1 aligned, about 0 isotropic
-  Vec3 director;                        //!< its unit eigenvector (sign chosen with z >= 0)
+  double vertical_order = 0.0;  //!< <P2(cos theta)> = <(3 cos^2 theta - 1)/2>: 1 vertical, 0 isotropic, -0.5 horizontal
+  double nematic_order = 0.0;   //!< largest eigenvalue of Q = <(3 a a^T - I)/2>: 1 aligned, about 0 isotropic
+  Vec3 director;                //!< its unit eigenvector (sign chosen with z >= 0)
 };
 
 //! Statistics of the axes (need not be normalised; zero vectors are an InputError). Sums run in the

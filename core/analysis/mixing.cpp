@@ -152,8 +152,8 @@ double random_mixture_entropy_stddev(std::span<const std::int64_t> occupancy, do
 
 ThresholdCrossing threshold_crossing(std::span<const double> time, std::span<const double> value, double threshold) {
   if (time.size() != value.size())
-    throw InputError("threshold crossing: " + std::to_string(time.size()) + " times but " + std::to_string(value.size()) +
-                     " values");
+    throw InputError("threshold crossing: " + std::to_string(time.size()) + " times but " +
+                     std::to_string(value.size()) + " values");
   ThresholdCrossing r;
   std::size_t first = value.size();
   for (std::size_t i = 0; i < value.size(); ++i) {

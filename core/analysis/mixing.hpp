@@ -43,9 +43,9 @@ struct CellCounts {
 CellCounts count_cells(std::span<const Vec3> position, std::span<const std::uint8_t> colour, const MixingGrid& grid);
 
 struct MixingResult {
-  double entropy = 0.0;           //!< S_tot of Eq. 35, in [0, 1]
-  std::optional<double> lacey;    //!< Lacey index; none when it is undefined (one colour, or one particle per cell)
-  std::int64_t particles = 0;     //!< N
+  double entropy = 0.0;         //!< S_tot of Eq. 35, in [0, 1]
+  std::optional<double> lacey;  //!< Lacey index; none when it is undefined (one colour, or one particle per cell)
+  std::int64_t particles = 0;   //!< N
   std::int64_t occupied_cells = 0;
   std::int64_t outside = 0;       //!< centroids outside the grid's box
   double fraction_colour1 = 0.0;  //!< global number fraction of colour 1
@@ -80,9 +80,10 @@ double random_mixture_entropy_stddev(std::span<const std::int64_t> occupancy, do
 
 //! The first crossing of a threshold by a sampled series (t95: threshold 0.95 on S_tot).
 struct ThresholdCrossing {
-  std::optional<double> first;             //!< first sample time with value >= threshold (t95)
-  std::optional<double> last_up_crossing;  //!< last sample time with value >= threshold after one below it (or the first sample)
-  bool stays_above = false;                //!< every sample from `first` on is >= threshold
+  std::optional<double> first;  //!< first sample time with value >= threshold (t95)
+  std::optional<double>
+      last_up_crossing;      //!< last sample time with value >= threshold after one below it (or the first sample)
+  bool stays_above = false;  //!< every sample from `first` on is >= threshold
 };
 
 //! Sample times, not interpolated: t95 is the time of the first sample at or above the threshold

@@ -32,8 +32,8 @@ const std::string kSetSource = "--set";
 
 bool is_ancestor_or_self(const std::string& ancestor, const std::string& pointer) {
   if (ancestor.empty()) return true;
-  return pointer == ancestor || (pointer.size() > ancestor.size() && pointer.compare(0, ancestor.size(), ancestor) == 0 &&
-                                 pointer[ancestor.size()] == '/');
+  return pointer == ancestor || (pointer.size() > ancestor.size() &&
+                                 pointer.compare(0, ancestor.size(), ancestor) == 0 && pointer[ancestor.size()] == '/');
 }
 
 using Provenance = std::map<std::string, std::string>;
@@ -102,13 +102,18 @@ json parse_json_text(const std::string& text, const std::string& name) {
   std::vector<std::string> duplicates;
   auto callback = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: frames.push_back(Frame{false, 0, {}, {}}); break;
-      case json::parse_event_t::array_start: frames.push_back(Frame{true, 0, {}, {}}); break;
+      case json::parse_event_t::object_start:
+        frames.push_back(Frame{false, 0, {}, {}});
+        break;
+      case json::parse_event_t::array_start:
+        frames.push_back(Frame{true, 0, {}, {}});
+        break;
       case json::parse_event_t::key: {
         Frame& f = frames.back();
         const std::string key = parsed.get<std::string>();
         f.key = key;
-        if (!f.keys.insert(key).second) duplicates.push_back(name + ": " + frames_pointer(frames) + ": duplicate key '" + key + "'");
+        if (!f.keys.insert(key).second)
+          duplicates.push_back(name + ": " + frames_pointer(frames) + ": duplicate key '" + key + "'");
         break;
       }
       case json::parse_event_t::object_end:
@@ -128,7 +133,8 @@ json parse_json_text(const std::string& text, const std::string& name) {
   } catch (const json::parse_error& e) {
     // e.byte is 1-based and points at the character that failed (one past the end for a truncated file).
     const std::size_t pos = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
     const std::size_t last_newline = pos == 0 ? std::string::npos : text.rfind('\n', pos - 1);
     const std::size_t column = last_newline == std::string::npos ? pos + 1 : pos - last_newline;
     // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: <what>"; keep <what>.
@@ -152,7 +158,8 @@ std::pair<json::json_pointer, json> parse_override(const std::string& text) {
   const std::string hint = "; expected /json/pointer=value, e.g. /fluid/inlet/u_over_umf=2.3";
   if (eq == std::string::npos) throw InputError("--set '" + text + "': no '='" + hint);
   const std::string pointer = text.substr(0, eq);
-  if (pointer.empty() || pointer[0] != '/') throw InputError("--set '" + text + "': '" + pointer + "' is not a JSON pointer" + hint);
+  if (pointer.empty() || pointer[0] != '/')
+    throw InputError("--set '" + text + "': '" + pointer + "' is not a JSON pointer" + hint);
   json::json_pointer p;
   try {
     p = json::json_pointer(pointer);
@@ -164,8 +171,12 @@ std::pair<json::json_pointer, json> parse_override(const std::string& text) {
 
 // --- Case -------------------------------------------------------------------------------------
 
-Case::Case(nlohmann::json merged, fs::path file, std::map<std::string, std::string> provenance, std::vector<fs::path> sources)
-    : json_(std::move(merged)), file_(std::move(file)), provenance_(std::move(provenance)), sources_(std::move(sources)) {}
+Case::Case(nlohmann::json merged, fs::path file, std::map<std::string, std::string> provenance,
+           std::vector<fs::path> sources)
+    : json_(std::move(merged)),
+      file_(std::move(file)),
+      provenance_(std::move(provenance)),
+      sources_(std::move(sources)) {}
 
 namespace {
 nlohmann::json::json_pointer pointer_of(const std::string& pointer, const std::string& file) {
@@ -190,25 +201,29 @@ const nlohmann::json& Case::at(const std::string& pointer) const {
 
 double Case::number(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_number()) throw InputError(where(pointer) + ": expected a number, got " + json_value_description_with_length(v));
+  if (!v.is_number())
+    throw InputError(where(pointer) + ": expected a number, got " + json_value_description_with_length(v));
   return v.get<double>();
 }
 
 std::int64_t Case::integer(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_number_integer()) throw InputError(where(pointer) + ": expected an integer, got " + json_value_description_with_length(v));
+  if (!v.is_number_integer())
+    throw InputError(where(pointer) + ": expected an integer, got " + json_value_description_with_length(v));
   return v.get<std::int64_t>();
 }
 
 bool Case::flag(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_boolean()) throw InputError(where(pointer) + ": expected true or false, got " + json_value_description_with_length(v));
+  if (!v.is_boolean())
+    throw InputError(where(pointer) + ": expected true or false, got " + json_value_description_with_length(v));
   return v.get<bool>();
 }
 
 std::string Case::string(const std::string& pointer) const {
   const nlohmann::json& v = at(pointer);
-  if (!v.is_string()) throw InputError(where(pointer) + ": expected a string, got " + json_value_description_with_length(v));
+  if (!v.is_string())
+    throw InputError(where(pointer) + ": expected a string, got " + json_value_description_with_length(v));
   return v.get<std::string>();
 }
 
@@ -268,9 +283,10 @@ std::vector<std::string> schema_types(const ojson& node) {
 bool matches_type(const json& v, const std::string& type) {
   if (type == "any") return true;
   if (type == "number") return v.is_number();
-  if (type == "integer") return v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
-                                                         v.get<double>() == std::floor(v.get<double>()) &&
-                                                         std::fabs(v.get<double>()) <= 9.0e15);
+  if (type == "integer")
+    return v.is_number_integer() ||
+           (v.is_number_float() && std::isfinite(v.get<double>()) && v.get<double>() == std::floor(v.get<double>()) &&
+            std::fabs(v.get<double>()) <= 9.0e15);
   if (type == "boolean") return v.is_boolean();
   if (type == "string") return v.is_string();
   if (type == "array") return v.is_array();
@@ -282,14 +298,22 @@ bool matches_type(const json& v, const std::string& type) {
 std::string types_text(const std::vector<std::string>& types) {
   std::vector<std::string> words;
   for (const auto& t : types) {
-    if (t == "number") words.emplace_back("a number");
-    else if (t == "integer") words.emplace_back("an integer");
-    else if (t == "boolean") words.emplace_back("true or false");
-    else if (t == "string") words.emplace_back("a string");
-    else if (t == "array") words.emplace_back("an array");
-    else if (t == "object") words.emplace_back("an object");
-    else if (t == "null") words.emplace_back("null");
-    else words.push_back(t);
+    if (t == "number")
+      words.emplace_back("a number");
+    else if (t == "integer")
+      words.emplace_back("an integer");
+    else if (t == "boolean")
+      words.emplace_back("true or false");
+    else if (t == "string")
+      words.emplace_back("a string");
+    else if (t == "array")
+      words.emplace_back("an array");
+    else if (t == "object")
+      words.emplace_back("an object");
+    else if (t == "null")
+      words.emplace_back("null");
+    else
+      words.push_back(t);
   }
   return join(words, " or ");
 }
@@ -322,13 +346,15 @@ class Validator {
     bool ok = false;
     for (const auto& t : types) ok = ok || matches_type(value, t);
     if (!ok) {
-      errors_.add(where(pointer) + ": expected " + types_text(types) + ", got " + json_value_description_with_length(value));
+      errors_.add(where(pointer) + ": expected " + types_text(types) + ", got " +
+                  json_value_description_with_length(value));
       return;
     }
     if (value.is_null()) return;
     if (value.is_number()) {
-      check_number(value, node, pointer, std::find(types.begin(), types.end(), "integer") != types.end() &&
-                                             std::find(types.begin(), types.end(), "number") == types.end());
+      check_number(value, node, pointer,
+                   std::find(types.begin(), types.end(), "integer") != types.end() &&
+                       std::find(types.begin(), types.end(), "number") == types.end());
     } else if (value.is_string()) {
       check_string(value, node, pointer);
     } else if (value.is_array()) {
@@ -403,7 +429,8 @@ class Validator {
         validate(v, props.at(key), at);
       } else if (!free) {
         const std::string guess = closest_match(key, known);
-        errors_.add(where(at) + ": unknown key '" + key + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+        errors_.add(where(at) + ": unknown key '" + key + "'" +
+                    (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                     "; valid: " + (known.empty() ? std::string("none") : join(known)));
       }
     }
@@ -449,12 +476,16 @@ void collect_layers(const fs::path& file, std::vector<Layer>& layers, std::vecto
                     std::vector<fs::path>& sources) {
   const std::string name = file.string();
   const json doc = parse_json_text(read_text_file(file), name);
-  if (!doc.is_object()) throw InputError(name + ": expected a JSON object at the top level, got " + json_value_description_with_length(doc));
+  if (!doc.is_object())
+    throw InputError(name + ": expected a JSON object at the top level, got " +
+                     json_value_description_with_length(doc));
   sources.push_back(file);
   stack.push_back(fs::weakly_canonical(file));
   if (doc.contains("extends")) {
     const json& ext = doc.at("extends");
-    if (!ext.is_string()) throw InputError(name + ": /extends: expected a string (the base case file), got " + json_value_description_with_length(ext));
+    if (!ext.is_string())
+      throw InputError(name + ": /extends: expected a string (the base case file), got " +
+                       json_value_description_with_length(ext));
     const fs::path given = ext.get<std::string>();
     const fs::path base = given.is_absolute() ? given : (file.parent_path() / given).lexically_normal();
     std::error_code ec;
@@ -495,10 +526,12 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       errors.add(v.where("/time/cfd_step") + ": must be an integer multiple of /time/dem_step (" + shortest_text(*dem) +
                  " s); got " + shortest_text(*cfd) + " s = " + shortest_text(ratio) + " DEM steps");
     if (auto end = num("/time/end"); end && *end < *dem)
-      errors.add(v.where("/time/end") + ": " + shortest_text(*end) + " s is shorter than one DEM step (" + shortest_text(*dem) + " s)");
+      errors.add(v.where("/time/end") + ": " + shortest_text(*end) + " s is shorter than one DEM step (" +
+                 shortest_text(*dem) + " s)");
     for (const char* p : {"/output/snapshot_interval", "/output/series_interval", "/output/checkpoint_interval"})
       if (auto x = num(p); x && *x < *dem)
-        errors.add(v.where(p) + ": " + shortest_text(*x) + " s is shorter than one DEM step (" + shortest_text(*dem) + " s)");
+        errors.add(v.where(p) + ": " + shortest_text(*x) + " s is shorter than one DEM step (" + shortest_text(*dem) +
+                   " s)");
   }
   // Shape.
   const json::json_pointer shape_p("/particles/shape");
@@ -507,7 +540,8 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
   const auto length = num("/particles/length");
   if (shape == "spherocylinder" && d) {
     if (!length)
-      errors.add(v.where("/particles") + ": missing required key 'length' (a spherocylinder needs its total tip-to-tip length, > diameter " +
+      errors.add(v.where("/particles") +
+                 ": missing required key 'length' (a spherocylinder needs its total tip-to-tip length, > diameter " +
                  shortest_text(mm(*d)) + " mm)");
     else if (*length <= *d)
       errors.add(v.where("/particles/length") + ": a spherocylinder needs length > diameter (" + shortest_text(mm(*d)) +
@@ -521,9 +555,11 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
   if (c.contains(scheme_p) && c.at(scheme_p).is_string()) {
     const std::string scheme = c.at(scheme_p).get<std::string>();
     if (scheme == "divided" && shape == "spherocylinder")
-      errors.add(v.where(scheme_p.to_string()) + ": 'divided' is for spheres; valid for spherocylinders: auto, satellite, centroid");
+      errors.add(v.where(scheme_p.to_string()) +
+                 ": 'divided' is for spheres; valid for spherocylinders: auto, satellite, centroid");
     if (scheme == "satellite" && shape == "sphere")
-      errors.add(v.where(scheme_p.to_string()) + ": 'satellite' needs a rod axis; valid for spheres: auto, divided, centroid");
+      errors.add(v.where(scheme_p.to_string()) +
+                 ": 'satellite' needs a rod axis; valid for spheres: auto, divided, centroid");
   }
   // The particle fits in the column.
   if (d && c.contains("domain") && c["domain"].contains("size") && c["domain"]["size"].is_array() &&
@@ -545,9 +581,11 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
   if (count && *count > 0 && !init)
     errors.add(v.where("/particles") + ": missing required key 'initial' (the initial state: file, generate or list)");
   if (init) {
-    const bool has_file = init->contains("file"), has_generate = init->contains("generate"), has_list = init->contains("list");
+    const bool has_file = init->contains("file"), has_generate = init->contains("generate"),
+               has_list = init->contains("list");
     if (!has_file && !has_generate && !has_list)
-      errors.add(v.where("/particles/initial") + ": give one of file, generate (optionally with file as its cache) or list");
+      errors.add(v.where("/particles/initial") +
+                 ": give one of file, generate (optionally with file as its cache) or list");
     if (has_list && (has_file || has_generate))
       errors.add(v.where("/particles/initial/list") + ": an explicit list excludes file and generate");
     if (has_list && count && init->at("list").is_array() && static_cast<double>(init->at("list").size()) != *count)
@@ -558,16 +596,18 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       std::error_code ec;
       if (!fs::exists(f, ec))
         errors.add(v.where("/particles/initial/file") + ": '" + init->at("file").get<std::string>() +
-                   "' does not exist (resolved to " + f.string() + "); add a generate block to create it on the first run");
+                   "' does not exist (resolved to " + f.string() +
+                   "); add a generate block to create it on the first run");
     }
     if (has_generate && init->at("generate").is_object()) {
       const json& g = init->at("generate");
-      if (g.contains("region_min") && g.contains("region_max") && g["region_min"].is_array() && g["region_max"].is_array() &&
-          g["region_min"].size() == 3 && g["region_max"].size() == 3) {
+      if (g.contains("region_min") && g.contains("region_max") && g["region_min"].is_array() &&
+          g["region_max"].is_array() && g["region_min"].size() == 3 && g["region_max"].size() == 3) {
         for (int i = 0; i < 3; ++i) {
           if (g["region_min"][i].is_number() && g["region_max"][i].is_number() &&
               g["region_min"][i].get<double>() >= g["region_max"][i].get<double>()) {
-            errors.add(v.where("/particles/initial/generate/region_max") + ": must exceed region_min in every component");
+            errors.add(v.where("/particles/initial/generate/region_max") +
+                       ": must exceed region_min in every component");
             break;
           }
         }
@@ -587,7 +627,8 @@ void check_models(json& c, const Validator& v, const ModelRegistry& registry, Er
   json& h = c["hydrodynamics"];
   std::optional<fluidbed_shape> shape;
   const json& p = c.contains("particles") ? c["particles"] : json();
-  if (p.is_object() && p.contains("shape") && p.contains("diameter") && p["diameter"].is_number() && p["shape"].is_string()) {
+  if (p.is_object() && p.contains("shape") && p.contains("diameter") && p["diameter"].is_number() &&
+      p["shape"].is_string()) {
     const double d = p["diameter"].get<double>();
     const double L = p.contains("length") && p["length"].is_number() ? p["length"].get<double>() : d;
     if (p["shape"] == "sphere") shape = fluidbed_shape{FLUIDBED_SHAPE_SPHERE, d, d};
@@ -610,7 +651,8 @@ void check_models(json& c, const Validator& v, const ModelRegistry& registry, Er
     ErrorList model_errors;
     const json given = entry.contains("params") ? entry["params"] : json::object();
     json resolved = registry.resolve_params(
-        *info, given, [&](const std::string& k) { return v.where(k.empty() ? base + "/params" : base + "/params/" + k); },
+        *info, given,
+        [&](const std::string& k) { return v.where(k.empty() ? base + "/params" : base + "/params/" + k); },
         model_errors);
     for (const auto& line : model_errors.lines()) errors.add(line);
     if (!model_errors.empty()) continue;
@@ -630,12 +672,15 @@ void check_models(json& c, const Validator& v, const ModelRegistry& registry, Er
   // docs/closures.md §9: the MP lift uses the MP drag's Table 2 coefficients; different overrides are suspicious.
   if (h.contains("drag") && h.contains("lift") && h["drag"].is_object() && h["lift"].is_object() &&
       h["drag"].value("model", "") == "sanjeevi_padding_mp" && h["lift"].value("model", "") == "sanjeevi_padding_mp") {
-    const json dc = h["drag"].contains("params") ? h["drag"]["params"].value("coefficients", json::object()) : json::object();
-    const json lc = h["lift"].contains("params") ? h["lift"]["params"].value("coefficients", json::object()) : json::object();
+    const json dc =
+        h["drag"].contains("params") ? h["drag"]["params"].value("coefficients", json::object()) : json::object();
+    const json lc =
+        h["lift"].contains("params") ? h["lift"]["params"].value("coefficients", json::object()) : json::object();
     if (dc != lc)
-      spdlog::warn("{}: the MP drag and the MP lift have different coefficient overrides; the MP lift is derived from the "
-                   "drag's Table 2 fit (docs/closures.md §9)",
-                   v.where("/hydrodynamics/lift/params/coefficients"));
+      spdlog::warn(
+          "{}: the MP drag and the MP lift have different coefficient overrides; the MP lift is derived from the "
+          "drag's Table 2 fit (docs/closures.md §9)",
+          v.where("/hydrodynamics/lift/params/coefficients"));
   }
 }
 
@@ -647,7 +692,8 @@ Case validated_case(json merged, const fs::path& file, Provenance prov, std::vec
 Case load_case(const fs::path& file, const std::vector<std::string>& overrides, const ModelRegistry* registry) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
-    throw InputError(file.string() + ": cannot open case file: " + (fs::exists(file, ec) ? "not a regular file" : "no such file"));
+    throw InputError(file.string() +
+                     ": cannot open case file: " + (fs::exists(file, ec) ? "not a regular file" : "no such file"));
 
   std::vector<Layer> layers;
   std::vector<fs::path> stack, sources;
@@ -687,8 +733,9 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
         for (std::size_t i = 0; i + 1 < tokens.size(); ++i) {
           walk /= tokens[i];
           if (merged.contains(walk) && !merged.at(walk).is_object() && !merged.at(walk).is_array()) {
-            errors.add("--set " + text + ": " + walk.to_string() + " is " + json_value_description_with_length(merged.at(walk)) +
-                       ", not an object, so it has no key '" + tokens[i + 1] + "'");
+            errors.add("--set " + text + ": " + walk.to_string() + " is " +
+                       json_value_description_with_length(merged.at(walk)) + ", not an object, so it has no key '" +
+                       tokens[i + 1] + "'");
             ok = false;
             break;
           }
@@ -714,7 +761,8 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
 
 Case case_from_json(nlohmann::json document, const fs::path& name, const ModelRegistry* registry) {
   if (document.is_object() && document.contains("extends"))
-    throw InputError(name.string() + ": /extends: a case given as JSON is the whole case; load a file to extend another");
+    throw InputError(name.string() +
+                     ": /extends: a case given as JSON is the whole case; load a file to extend another");
   Provenance prov;
   json merged = json::object();
   merge_tracked(merged, document, "", name.string(), prov);
@@ -744,7 +792,8 @@ Case validated_case(json merged, const fs::path& file, Provenance prov, std::vec
     if (!merged.contains("fluid") && merged.contains("hydrodynamics") && merged["hydrodynamics"].is_object()) {
       for (const char* f : {"drag", "lift", "torque"})
         if (merged["hydrodynamics"].contains(f) && !merged["hydrodynamics"][f].is_null()) {
-          spdlog::warn("{}: a DEM-only case (no /fluid): the hydrodynamic models are ignored", validator.where("/hydrodynamics"));
+          spdlog::warn("{}: a DEM-only case (no /fluid): the hydrodynamic models are ignored",
+                       validator.where("/hydrodynamics"));
           break;
         }
     }

@@ -20,7 +20,8 @@ std::string vec_text(const Vec3& v) {
 }
 
 // A plugin names the bad particle by its index in the batch ("particle 5"): add its id and place.
-std::string name_particle(const std::string& message, const ParticleStore& store, std::size_t begin, std::size_t count) {
+std::string name_particle(const std::string& message, const ParticleStore& store, std::size_t begin,
+                          std::size_t count) {
   if (message.rfind("closures: ", 0) == 0) return message;  // ours, already names the particle
   const std::string key = "particle ";
   for (std::size_t at = message.find(key); at != std::string::npos; at = message.find(key, at + 1)) {
@@ -111,8 +112,8 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
 
         auto bad = [&](const std::string& family, std::size_t k, const std::string& value) {
           const std::size_t p = begin + k;
-          std::string text = "closures: " + family + " gave " + value + " for particle id " + std::to_string(store.id[p]) +
-                             " at " + vec_text(store.position[p]) + " (slip " +
+          std::string text = "closures: " + family + " gave " + value + " for particle id " +
+                             std::to_string(store.id[p]) + " at " + vec_text(store.position[p]) + " (slip " +
                              vec_text({slip[3 * k], slip[3 * k + 1], slip[3 * k + 2]}) + " m/s";
           if (eps) text += ", fluid fraction " + std::to_string(eps[p]);
           throw RunError(text + ")");
@@ -136,7 +137,8 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
           models_.torque->evaluate(b, r);
           for (std::size_t k = 0; k < count; ++k)
             if (!isfinite(torque[begin + k]))
-              bad("torque model '" + models_.torque->info().name + "'", k, "T = " + vec_text(torque[begin + k]) + " N m");
+              bad("torque model '" + models_.torque->info().name + "'", k,
+                  "T = " + vec_text(torque[begin + k]) + " N m");
         }
       } catch (const std::exception& e) {
         const std::string text = name_particle(e.what(), store, begin, count);

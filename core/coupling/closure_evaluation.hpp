@@ -54,8 +54,9 @@ class ClosureEvaluation {
   //! needs_fluid_fraction()). Outputs in store order, written only for the families present:
   //! beta (size N), lift and torque (size N). Throws RunError naming the model and the particle id
   //! when a plugin fails or returns a non-finite value (or a negative beta).
-  void evaluate(const ParticleStore& store, std::span<const Vec3> fluid_velocity, std::span<const double> fluid_fraction,
-                std::span<double> beta, std::span<Vec3> lift, std::span<Vec3> torque) const;
+  void evaluate(const ParticleStore& store, std::span<const Vec3> fluid_velocity,
+                std::span<const double> fluid_fraction, std::span<double> beta, std::span<Vec3> lift,
+                std::span<Vec3> torque) const;
 
   //! Validity counts of one model instance since it was created.
   struct ModelCount {

@@ -63,7 +63,7 @@ T ordered_sum(std::size_t n, F&& f) {
 
 //! Mean of the pressure drop over the fluid steps of the last half of the run (docs/design.md §5).
 struct PressureDropMean {
-  double sum = 0.0;         //!< [Pa]
+  double sum = 0.0;  //!< [Pa]
   std::int64_t steps = 0;
   double from = 0.0, to = 0.0;  //!< first and last time averaged [s]
   void add(double t, double pressure_drop) {

@@ -122,7 +122,8 @@ class DepositionStage : public pipeline::CouplingStage {
       const std::span<const Vec3> lift_by_rank = p.handoff.lift_by_rank;
       lift_.resize(n);
 #pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) lift_[i] = lift_by_rank[p.ranks.rank(s.id[i])];
+      for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i)
+        lift_[i] = lift_by_rank[p.ranks.rank(s.id[i])];
       request.lift = lift_;
     }
     stats_ = p.deposition.deposit(s, p.exchange, request);
@@ -142,15 +143,18 @@ class DepositionStage : public pipeline::CouplingStage {
 
 class FluidStage : public pipeline::CouplingStage {
  public:
-  explicit FluidStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) { p_->handoff.pressure_drop = &pressure_drop_; }
+  explicit FluidStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) {
+    p_->handoff.pressure_drop = &pressure_drop_;
+  }
   std::string name() const override { return "fluid"; }
   std::string describe() const override {
     const auto& c = p_->fluid_config;
     return "fluid: volume-averaged Navier-Stokes (model A) on " + cells_text(p_->solver.grid()) + " cells, dt " +
-           printf_g(p_->cfd_step) + " s, " + fluid::to_string(c.convection) + " convection, " + fluid::to_string(c.walls) +
-           " walls, implicit drag, projection with PCG (tolerance " + printf_g(c.pressure_tolerance) +
-           "), eps time derivative: " + fluid::to_string(c.eps_time_derivative) + "; inlet " +
-           printf_g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + printf_g(c.ramp_time) + " s)";
+           printf_g(p_->cfd_step) + " s, " + fluid::to_string(c.convection) + " convection, " +
+           fluid::to_string(c.walls) + " walls, implicit drag, projection with PCG (tolerance " +
+           printf_g(c.pressure_tolerance) + "), eps time derivative: " + fluid::to_string(c.eps_time_derivative) +
+           "; inlet " + printf_g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + printf_g(c.ramp_time) +
+           " s)";
   }
 
   void step(ParticleStore&, double t) override {
@@ -181,7 +185,8 @@ class FluidStage : public pipeline::CouplingStage {
     const fluid::Grid& g = p.solver.grid();
     double sum = 0.0;
     for (int j = 0; j < g.ny(); ++j)
-      for (int i = 0; i < g.nx(); ++i) sum += p.solver.pressure()[g.cell(i, j, 0)] - 0.5 * g.dz() * inlet_gradient(p, i, j);
+      for (int i = 0; i < g.nx(); ++i)
+        sum += p.solver.pressure()[g.cell(i, j, 0)] - 0.5 * g.dz() * inlet_gradient(p, i, j);
     return sum / (static_cast<double>(g.nx()) * g.ny());
   }
   //! Mean p' in the plenum below the inlet [Pa], where the gas moves at the superficial velocity
@@ -206,7 +211,8 @@ class FluidStage : public pipeline::CouplingStage {
                  "mean p' in the plenum below the inlet (gas at the superficial velocity) minus p' at the outlet (0)");
     s.add_column("pressure_drop_inlet_plane", "Pa", 1,
                  "mean p' on the inlet plane (momentum balance of the bottom half cells) minus p' at the outlet");
-    s.add_column("pressure_drop_extrapolated", "Pa", 1, "mean p' of the bottom two cell rows extrapolated linearly to z = 0");
+    s.add_column("pressure_drop_extrapolated", "Pa", 1,
+                 "mean p' of the bottom two cell rows extrapolated linearly to z = 0");
     s.add_column("pressure_drop_bottom_row", "Pa", 1, "mean p' of the bottom cell row minus p' at the outlet");
     s.add_column("inlet_velocity", "m/s", 1, "superficial");
     s.add_column("pcg_iterations", "1", 1, "pressure PCG iterations of the last fluid step");
@@ -293,12 +299,13 @@ class FluidStage : public pipeline::CouplingStage {
       s["mean_pressure_drop_pa"] = nullptr;  // the run has not reached its second half
       s["pressure_drop_over_bed_weight"] = nullptr;
     }
-    s["pressure_drop_averaging"] = {{"from_s", pressure_drop_.from},
-                                    {"to_s", pressure_drop_.to},
-                                    {"fluid_steps", pressure_drop_.steps},
-                                    {"quantity",
-                                     "mean p' in the plenum below the inlet (gas at the superficial velocity) minus p' at "
-                                     "the outlet, every fluid step (docs/coupling.md)"}};
+    s["pressure_drop_averaging"] = {
+        {"from_s", pressure_drop_.from},
+        {"to_s", pressure_drop_.to},
+        {"fluid_steps", pressure_drop_.steps},
+        {"quantity",
+         "mean p' in the plenum below the inlet (gas at the superficial velocity) minus p' at "
+         "the outlet, every fluid step (docs/coupling.md)"}};
     s["bed_weight_pressure_pa"] = weight;
     s["fluid_steps"] = fluid_steps_;
     s["pcg_iterations_mean"] = fluid_steps_ > 0 ? pcg_iterations_sum_ / static_cast<double>(fluid_steps_) : 0.0;
@@ -349,10 +356,13 @@ class InterpolationStage : public pipeline::CouplingStage {
 
   void declare_series(io::Series& s) const override {
     s.add_column("drag_leak", "N", 3,
-                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag (docs/numerics.md 1.3)");
-    s.add_column("drag_leak_lag", "N", 3, "part of drag_leak from the one-step-old gas velocity: sum beta_p (u_f^n - u_f^{n+1})(x_p)");
-    s.add_column("drag_leak_transfer", "N", 3,
-                 "part of drag_leak from interpolation vs deposition: sum beta_p u_f^{n+1}(x_p) - sum_c V K_c u_c^{n+1}");
+                 "sum beta_p u_f,p - sum_c V K_c u_c^{n+1}: Newton's-third-law leak of the implicit drag "
+                 "(docs/numerics.md 1.3)");
+    s.add_column("drag_leak_lag", "N", 3,
+                 "part of drag_leak from the one-step-old gas velocity: sum beta_p (u_f^n - u_f^{n+1})(x_p)");
+    s.add_column(
+        "drag_leak_transfer", "N", 3,
+        "part of drag_leak from interpolation vs deposition: sum beta_p u_f^{n+1}(x_p) - sum_c V K_c u_c^{n+1}");
   }
   void sample_series(io::Series& s) const override {
     s.set("drag_leak", leak_);
@@ -402,9 +412,9 @@ class InterpolationStage : public pipeline::CouplingStage {
     }
   }
   std::shared_ptr<CouplingParts> p_;
-  std::vector<double> fluid_fraction_;    //!< eps at the particles (only when a closure needs it)
-  std::vector<Vec3> pressure_gradient_;   //!< G p' at the particles (only with the pressure force)
-  std::vector<Vec3> cell_gradient_;       //!< cell-centred G p' (cell_pressure_gradient)
+  std::vector<double> fluid_fraction_;   //!< eps at the particles (only when a closure needs it)
+  std::vector<Vec3> pressure_gradient_;  //!< G p' at the particles (only with the pressure force)
+  std::vector<Vec3> cell_gradient_;      //!< cell-centred G p' (cell_pressure_gradient)
   //! drag_leak = lag + transfer: lag = sum_p beta_p (u_f^n - u_f^{n+1})(x_p), the gas velocity the
   //! particles used being one fluid step old; transfer = sum_p beta_p u_f^{n+1}(x_p) - sum_c V K_c
   //! u_c^{n+1}, trilinear interpolation from the face lattices not being the transpose of the
@@ -444,10 +454,12 @@ class ClosureStage : public pipeline::CouplingStage {
 
   void declare_series(io::Series& s) const override {
     const CouplingParts& p = *p_;
-    s.add_column("drag_force", "N", 3, p.closures.has_drag() ? "sum of beta (u_f - v) over the particles" : "no drag model");
+    s.add_column("drag_force", "N", 3,
+                 p.closures.has_drag() ? "sum of beta (u_f - v) over the particles" : "no drag model");
     s.add_column("lift_force", "N", 3, p.closures.has_lift() ? "" : "no lift model in this case");
-    s.add_column("pressure_force", "N", 3,
-                 p.pressure_force ? "sum of -V_p G p' + buoyancy over the particles" : "/hydrodynamics/pressure_force is false");
+    s.add_column(
+        "pressure_force", "N", 3,
+        p.pressure_force ? "sum of -V_p G p' + buoyancy over the particles" : "/hydrodynamics/pressure_force is false");
     s.add_column("hydro_torque", "N m", 3, p.closures.has_torque() ? "" : "no torque model in this case");
   }
   void sample_series(io::Series& s) const override {
@@ -458,7 +470,8 @@ class ClosureStage : public pipeline::CouplingStage {
   }
 
   void save(h5::Group& g) const override {
-    if (p_->has_lift()) g.write_dataset<double>("lift_by_rank", {lift_by_rank_.size(), 3}, h5::as_doubles(lift_by_rank_), "N");
+    if (p_->has_lift())
+      g.write_dataset<double>("lift_by_rank", {lift_by_rank_.size(), 3}, h5::as_doubles(lift_by_rank_), "N");
     std::vector<std::int64_t> counts;
     const auto now = p_->closures.counts();
     for (std::size_t m = 0; m < now.size(); ++m) {
@@ -467,8 +480,9 @@ class ClosureStage : public pipeline::CouplingStage {
     }
     g.set_attribute("model_counts", counts);
     const Totals& t = totals_;
-    g.set_attribute("totals", std::vector<double>{t.drag.x, t.drag.y, t.drag.z, t.lift.x, t.lift.y, t.lift.z, t.pressure.x,
-                                                  t.pressure.y, t.pressure.z, t.torque.x, t.torque.y, t.torque.z});
+    g.set_attribute("totals",
+                    std::vector<double>{t.drag.x, t.drag.y, t.drag.z, t.lift.x, t.lift.y, t.lift.z, t.pressure.x,
+                                        t.pressure.y, t.pressure.z, t.torque.x, t.torque.y, t.torque.z});
   }
   void load(const h5::Group& g) override {
     if (p_->has_lift()) {
@@ -480,8 +494,9 @@ class ClosureStage : public pipeline::CouplingStage {
     }
     const auto counts = g.ints_attribute("model_counts");
     if (counts.size() != counts_before_.size())
-      throw InputError("checkpoint: /stages/closures: the models differ from the run's (" + std::to_string(counts.size() / 2) +
-                       " counted, " + std::to_string(counts_before_.size() / 2) + " in the case)");
+      throw InputError("checkpoint: /stages/closures: the models differ from the run's (" +
+                       std::to_string(counts.size() / 2) + " counted, " + std::to_string(counts_before_.size() / 2) +
+                       " in the case)");
     for (std::size_t k = 0; k < counts.size(); ++k) counts_before_[k] = static_cast<std::uint64_t>(counts[k]);
     const auto t = g.doubles_attribute("totals");
     if (t.size() == 12) totals_ = {{t[0], t[1], t[2]}, {t[3], t[4], t[5]}, {t[6], t[7], t[8]}, {t[9], t[10], t[11]}};
@@ -493,10 +508,11 @@ class ClosureStage : public pipeline::CouplingStage {
     for (std::size_t m = 0; m < now.size(); ++m) {
       const std::uint64_t evaluated = counts_before_[2 * m] + now[m].evaluated;
       const std::uint64_t outside = counts_before_[2 * m + 1] + now[m].outside_validity;
-      models[now[m].family] = {{"model", now[m].name},
-                               {"evaluated", evaluated},
-                               {"outside_validity", outside},
-                               {"outside_fraction", evaluated > 0 ? static_cast<double>(outside) / static_cast<double>(evaluated) : 0.0}};
+      models[now[m].family] = {
+          {"model", now[m].name},
+          {"evaluated", evaluated},
+          {"outside_validity", outside},
+          {"outside_fraction", evaluated > 0 ? static_cast<double>(outside) / static_cast<double>(evaluated) : 0.0}};
     }
     return {{"closure_validity", models},
             {"hydrodynamic_totals_n",
@@ -545,11 +561,11 @@ class ClosureStage : public pipeline::CouplingStage {
     totals_ = t;
   }
   std::shared_ptr<CouplingParts> p_;
-  std::vector<Vec3> lift_new_;      //!< output of the closures, store order
+  std::vector<Vec3> lift_new_;  //!< output of the closures, store order
   //! lift of the last evaluation by id rank (checkpointed; the next deposition reads it)
   std::vector<Vec3> lift_by_rank_;
   std::vector<std::uint64_t> counts_before_;  //!< evaluated / outside counts of earlier sessions, per model (2 each)
-  Totals totals_;  //!< on the particles, for the next sub-cycle (checkpointed)
+  Totals totals_;                             //!< on the particles, for the next sub-cycle (checkpointed)
 };
 
 }  // namespace
@@ -602,7 +618,7 @@ double CouplingParts::bed_weight_pressure() const {
 }
 
 std::vector<std::unique_ptr<pipeline::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
-                                                             const ModelRegistry& registry) {
+                                                                  const ModelRegistry& registry) {
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
   if (!c.has("/fluid")) return stages;
   Hydrodynamics models = Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(particles.shape),

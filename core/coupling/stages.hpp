@@ -34,7 +34,7 @@ namespace fluidbed::coupling {
 //! hydrodynamic arrays to `particles`. Throws InputError for a bad /fluid, /hydrodynamics or
 //! /verification block (every problem at once where possible).
 std::vector<std::unique_ptr<pipeline::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
-                                                             const ModelRegistry& registry);
+                                                                  const ModelRegistry& registry);
 
 //! make_stages with the process-wide plugin_registry(): the driver's default stage factory.
 pipeline::StageFactory stage_factory();

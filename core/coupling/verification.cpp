@@ -78,14 +78,17 @@ class VerificationStage : public pipeline::CouplingStage {
       if (pl.particle_count != 1)
         errors.add(c.where("/particles/count") + ": the terminal_velocity measure needs exactly one particle, got " +
                    std::to_string(pl.particle_count));
-      if (!pl.closures.has_drag()) errors.add(c.where("/hydrodynamics/drag") + ": the terminal_velocity measure needs a drag model");
+      if (!pl.closures.has_drag())
+        errors.add(c.where("/hydrodynamics/drag") + ": the terminal_velocity measure needs a drag model");
       if (pl.gravity.x != 0.0 || pl.gravity.y != 0.0 || !(pl.gravity.z < 0.0))
         errors.add(c.where("/gravity") + ": the terminal_velocity measure needs gravity along -z");
     }
     if (measure_ == Measure::ergun) {
-      if (!c.has("/verification/zone") || !c.at("/verification/zone").is_array() || c.at("/verification/zone").size() != 2 ||
-          !c.at("/verification/zone")[0].is_number() || !c.at("/verification/zone")[1].is_number()) {
-        errors.add(c.where("/verification") + ": measure 'ergun' needs zone: [z_lo, z_hi] in m (cell rows inside the bed)");
+      if (!c.has("/verification/zone") || !c.at("/verification/zone").is_array() ||
+          c.at("/verification/zone").size() != 2 || !c.at("/verification/zone")[0].is_number() ||
+          !c.at("/verification/zone")[1].is_number()) {
+        errors.add(c.where("/verification") +
+                   ": measure 'ergun' needs zone: [z_lo, z_hi] in m (cell rows inside the bed)");
       } else {
         zone_[0] = c.at("/verification/zone")[0].get<double>();
         zone_[1] = c.at("/verification/zone")[1].get<double>();
@@ -93,10 +96,12 @@ class VerificationStage : public pipeline::CouplingStage {
         k_lo_ = static_cast<int>(std::ceil(zone_[0] / grid.dz() - 0.5));
         k_hi_ = static_cast<int>(std::floor(zone_[1] / grid.dz() - 0.5));
         if (k_lo_ < 0 || k_hi_ >= grid.nz() || k_hi_ - k_lo_ < 1)
-          errors.add(c.where("/verification/zone") + ": [" + std::to_string(zone_[0]) + ", " + std::to_string(zone_[1]) +
+          errors.add(c.where("/verification/zone") + ": [" + std::to_string(zone_[0]) + ", " +
+                     std::to_string(zone_[1]) +
                      "] m must hold the centres of at least two cell rows inside the column");
       }
-      if (!pl.closures.has_drag()) errors.add(c.where("/hydrodynamics/drag") + ": the ergun measure needs a drag model");
+      if (!pl.closures.has_drag())
+        errors.add(c.where("/hydrodynamics/drag") + ": the ergun measure needs a drag model");
     }
     errors.throw_if_any();
     if (measure_ == Measure::terminal_velocity) expected_terminal_ = expected_terminal_velocity(c, registry);
@@ -153,16 +158,17 @@ class VerificationStage : public pipeline::CouplingStage {
         break;
       }
       case Measure::ergun:
-      case Measure::bed_weight: break;  // from the state at the end / the fluid stage's mean
+      case Measure::bed_weight:
+        break;  // from the state at the end / the fluid stage's mean
     }
   }
 
   void save(h5::Group& g) const override {
-    g.set_attribute("values", std::vector<double>{velocity_error_, pressure_error_, previous_inlet_, particle_velocity_.x,
-                                                  particle_velocity_.y, particle_velocity_.z, gas_at_particle_.x,
-                                                  gas_at_particle_.y, gas_at_particle_.z, fluid_fraction_at_particle_,
-                                                  height_, inlet_, reference_velocity_, reference_time_,
-                                                  have_reference_ ? 1.0 : 0.0});
+    g.set_attribute("values",
+                    std::vector<double>{velocity_error_, pressure_error_, previous_inlet_, particle_velocity_.x,
+                                        particle_velocity_.y, particle_velocity_.z, gas_at_particle_.x,
+                                        gas_at_particle_.y, gas_at_particle_.z, fluid_fraction_at_particle_, height_,
+                                        inlet_, reference_velocity_, reference_time_, have_reference_ ? 1.0 : 0.0});
   }
   void load(const h5::Group& g) override {
     const auto v = g.doubles_attribute("values");
@@ -198,9 +204,11 @@ class VerificationStage : public pipeline::CouplingStage {
         const std::string key = uniform ? "uniform_flow" : "rest";
         s[key + (uniform ? "_max_relative_velocity_error" : "_max_velocity_m_s")] = velocity_error_;
         s[key + "_max_pressure_error_pa"] = pressure_error_;
-        v["pressure_tolerance_pa"] = pressure_tolerance_ ? nlohmann::json(*pressure_tolerance_) : nlohmann::json(nullptr);
+        v["pressure_tolerance_pa"] =
+            pressure_tolerance_ ? nlohmann::json(*pressure_tolerance_) : nlohmann::json(nullptr);
         if (tolerance_ || pressure_tolerance_)
-          passed = (!tolerance_ || velocity_error_ <= *tolerance_) && (!pressure_tolerance_ || pressure_error_ <= *pressure_tolerance_);
+          passed = (!tolerance_ || velocity_error_ <= *tolerance_) &&
+                   (!pressure_tolerance_ || pressure_error_ <= *pressure_tolerance_);
         v["expected"] = uniform ? "w = U_in(t) on every z-face, u = v = 0, p' = rho a (Lz - z)" : "u = 0, p' = 0";
         break;
       }
@@ -212,10 +220,10 @@ class VerificationStage : public pipeline::CouplingStage {
         s["terminal_velocity_slip_at_particle_m_s"] = (gas_at_particle_ - particle_velocity_).z;
         s["terminal_velocity_particle_velocity_m_s"] = particle_velocity_.z;
         s["terminal_velocity_particle_height_m"] = height_;
-        s["terminal_velocity_fluid_fraction_at_particle"] =
-            std::isfinite(fluid_fraction_at_particle_) ? nlohmann::json(fluid_fraction_at_particle_) : nlohmann::json(nullptr);
-        if (have_reference_)
-          s["terminal_velocity_change_last_tenth_m_s"] = particle_velocity_.z - reference_velocity_;
+        s["terminal_velocity_fluid_fraction_at_particle"] = std::isfinite(fluid_fraction_at_particle_)
+                                                                ? nlohmann::json(fluid_fraction_at_particle_)
+                                                                : nlohmann::json(nullptr);
+        if (have_reference_) s["terminal_velocity_change_last_tenth_m_s"] = particle_velocity_.z - reference_velocity_;
         relative_check(measured, expected_terminal_);
         break;
       }
@@ -269,7 +277,8 @@ class VerificationStage : public pipeline::CouplingStage {
   double expected_terminal_velocity(const Case& c, const ModelRegistry& registry) const {
     const CouplingParts& p = *p_;
     const Shape shape = p.shape;
-    Hydrodynamics h = Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(shape), c.where("/hydrodynamics"));
+    Hydrodynamics h =
+        Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(shape), c.where("/hydrodynamics"));
     const double mass = p.total_mass;  // one particle
     const double net = (mass - p.fluid_config.density * p.particle_volume) * norm(p.gravity);
     auto force = [&](double w) {

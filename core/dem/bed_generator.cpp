@@ -91,7 +91,8 @@ Region resolve_region(const BedSpec& spec, const Vec3& L) {
     r.lo[k] = std::clamp(r.lo[k], 0.0, L[k]);
     r.hi[k] = std::clamp(r.hi[k], 0.0, L[k]);
     if (!(r.hi[k] > r.lo[k]))
-      throw InputError("/particles/initial/generate/region_max: the fill region is empty along axis " + std::to_string(k));
+      throw InputError("/particles/initial/generate/region_max: the fill region is empty along axis " +
+                       std::to_string(k));
   }
   return r;
 }
@@ -188,8 +189,8 @@ void tilted_lattice_rods(ParticleStore& s, const BedSpec& spec, const Region& r,
   const double along = L + c;
   const double across = spec.spacing > 0.0 ? spec.spacing : d + 2.0 * a * std::sin(tilt) + c;
   if (!(across > d))
-    throw InputError("/particles/initial/generate/spacing: " + std::to_string(across) + " m must exceed the rod diameter " +
-                     std::to_string(d) + " m");
+    throw InputError("/particles/initial/generate/spacing: " + std::to_string(across) +
+                     " m must exceed the rod diameter " + std::to_string(d) + " m");
   const double amplitude = spec.jitter * 0.5 * std::max(0.0, across - d - 2.0 * a * std::sin(tilt));
   std::uniform_real_distribution<double> turn(-tilt, tilt), jit(-amplitude, amplitude);
   const std::size_t N = s.size();
@@ -201,9 +202,11 @@ void tilted_lattice_rods(ParticleStore& s, const BedSpec& spec, const Region& r,
       throw InputError("/particles/initial/generate: the insertion region holds " + std::to_string(placed) +
                        " nearly horizontal rods for " + std::to_string(N) + "; raise region_max z or lower tilt_deg");
     const bool along_x = layer % 2 == 0;
-    const double ext_a = along_x ? r.hi.x - r.lo.x : r.hi.y - r.lo.y, ext_c = along_x ? r.hi.y - r.lo.y : r.hi.x - r.lo.x;
+    const double ext_a = along_x ? r.hi.x - r.lo.x : r.hi.y - r.lo.y,
+                 ext_c = along_x ? r.hi.y - r.lo.y : r.hi.x - r.lo.x;
     const int na = static_cast<int>(ext_a / along), nc = static_cast<int>(ext_c / across);
-    if (na < 1 || nc < 1) throw InputError("/particles/initial/generate: the insertion region is narrower than one rod");
+    if (na < 1 || nc < 1)
+      throw InputError("/particles/initial/generate: the insertion region is narrower than one rod");
     for (int ic = 0; ic < nc && placed < N; ++ic)
       for (int ia = 0; ia < na && placed < N; ++ia) {
         const double pa = (along_x ? r.lo.x : r.lo.y) + (ia + 0.5) * along;
@@ -260,8 +263,10 @@ SettleResult settle(const Parameters& params, const BedSpec& spec, ParticleStore
     r.ke_per_particle = engine.kinetic_energy() / static_cast<double>(s.size());
     r.contacts_per_particle = engine.statistics().contacts_per_particle;
     if (r.time >= next_log - 1e-12) {
-      spdlog::info("bed: settling t = {:.2f} s, max |v| = {:.3g} m/s, kinetic energy {:.3g} J per particle, {:.2f} contacts per particle",
-                   r.time, r.max_speed, r.ke_per_particle, r.contacts_per_particle);
+      spdlog::info(
+          "bed: settling t = {:.2f} s, max |v| = {:.3g} m/s, kinetic energy {:.3g} J per particle, {:.2f} contacts per "
+          "particle",
+          r.time, r.max_speed, r.ke_per_particle, r.contacts_per_particle);
       next_log += 0.1;
     }
     if (until_rest && r.max_speed < spec.max_speed && r.ke_per_particle < spec.max_kinetic_energy) {
@@ -301,7 +306,8 @@ void random_batches(ParticleStore& s, const Parameters& settle_params, const Bed
     double z_lo = r.lo.z;
     for (std::size_t i = 0; i < bed.size(); ++i) z_lo = std::max(z_lo, bed.position[i].z + top_extent(bed, i) + gap);
     const std::size_t want = std::min<std::size_t>(N - placed, static_cast<std::size_t>(spec.batch_size));
-    const double height = std::max(static_cast<double>(want) * Vp / (area * kBatchFraction), s.shape.length + 2.0 * gap);
+    const double height =
+        std::max(static_cast<double>(want) * Vp / (area * kBatchFraction), s.shape.length + 2.0 * gap);
     const Region box{Vec3{r.lo.x, r.lo.y, z_lo}, Vec3{r.hi.x, r.hi.y, std::min(r.hi.z, z_lo + height)}};
     std::uniform_real_distribution<double> ux(box.lo.x, box.hi.x), uy(box.lo.y, box.hi.y), uz(box.lo.z, box.hi.z);
     Placement grid(bed, settle_params.domain, gap);
@@ -364,9 +370,11 @@ BedReport generate_bed(const Parameters& params, const BedSpec& spec, ParticleSt
   BedReport report;
   report.method = spec.method == "auto" ? (rod ? "tilted_lattice" : "lattice") : spec.method;
   if (report.method == "lattice" && rod)
-    throw InputError("/particles/initial/generate/method: 'lattice' is for spheres; rods: tilted_lattice, random_batches");
+    throw InputError(
+        "/particles/initial/generate/method: 'lattice' is for spheres; rods: tilted_lattice, random_batches");
   if (report.method == "tilted_lattice" && !rod)
-    throw InputError("/particles/initial/generate/method: 'tilted_lattice' is for rods; spheres: lattice, random_batches");
+    throw InputError(
+        "/particles/initial/generate/method: 'tilted_lattice' is for rods; spheres: lattice, random_batches");
   if (store.size() == 0) throw InputError("/particles/count: a bed needs at least one particle");
 
   Parameters p = params;
@@ -420,16 +428,19 @@ BedReport generate_bed(const Parameters& params, const BedSpec& spec, ParticleSt
   std::vector<std::uint32_t> by_height(N);
   std::iota(by_height.begin(), by_height.end(), 0u);
   std::sort(by_height.begin(), by_height.end(), [&](std::uint32_t x, std::uint32_t y) {
-    return store.position[x].z != store.position[y].z ? store.position[x].z < store.position[y].z : store.id[x] < store.id[y];
+    return store.position[x].z != store.position[y].z ? store.position[x].z < store.position[y].z
+                                                      : store.id[x] < store.id[y];
   });
   for (std::size_t k = 0; k < N; ++k) store.colour[by_height[k]] = spec.colour_by_height && k >= N / 2 ? 1 : 0;
   if (contacts) contacts->step = 0;
 
   report.geometry = measure_bed(store, params.domain);
   report.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  spdlog::info("bed: settled to rest in {:.3g} s ({} steps, {:.0f} s wall): height {:.4f} m, solid fraction {:.4f} (bulk {:.4f})",
-               report.settle_time, report.steps, report.wall_time,
-               report.geometry.height, report.geometry.solid_fraction_mean, report.geometry.solid_fraction_bulk);
+  spdlog::info(
+      "bed: settled to rest in {:.3g} s ({} steps, {:.0f} s wall): height {:.4f} m, solid fraction {:.4f} (bulk "
+      "{:.4f})",
+      report.settle_time, report.steps, report.wall_time, report.geometry.height, report.geometry.solid_fraction_mean,
+      report.geometry.solid_fraction_bulk);
   return report;
 }
 

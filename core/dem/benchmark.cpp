@@ -85,10 +85,11 @@ Bed cached_bed(const std::string& shape, const std::filesystem::path& dir, int t
   const Parameters p = anchor_parameters(threads);
   const BedSpec spec = bench_bed_spec(shape);
   const Shape sh = bench_shape(shape);
-  const std::string key = std::string(kCacheVersion) + " " + sh.describe() + " rho 1442 n " + std::to_string(kParticles) +
-                          " " + spec.to_json().dump();
+  const std::string key = std::string(kCacheVersion) + " " + sh.describe() + " rho 1442 n " +
+                          std::to_string(kParticles) + " " + spec.to_json().dump();
   char name[96];
-  std::snprintf(name, sizeof name, "bench-dem-%s-%016llx.h5", shape.c_str(), static_cast<unsigned long long>(fnv1a(key)));
+  std::snprintf(name, sizeof name, "bench-dem-%s-%016llx.h5", shape.c_str(),
+                static_cast<unsigned long long>(fnv1a(key)));
   Bed bed;
   bed.file = dir / name;
   std::error_code ec;
@@ -133,13 +134,15 @@ std::filesystem::path default_cache_dir() {
 
 nlohmann::json run_benchmark(const BenchmarkOptions& o) {
   ErrorList errors;
-  if (o.shape != "sphere" && o.shape != "ar4") errors.add("bench dem: --shape '" + o.shape + "' is not a shape; valid: sphere, ar4");
+  if (o.shape != "sphere" && o.shape != "ar4")
+    errors.add("bench dem: --shape '" + o.shape + "' is not a shape; valid: sphere, ar4");
   if (o.state != "dense" && o.state != "agitated")
     errors.add("bench dem: --state '" + o.state + "' is not a state; valid: dense, agitated");
   if (o.threads < 0) errors.add("bench dem: --threads must be >= 1");
   if (o.steps < 1) errors.add("bench dem: --steps must be >= 1");
   if (o.state == "agitated" && o.steps % 100 != 0)
-    errors.add("bench dem: --steps " + std::to_string(o.steps) + " must be a multiple of 100 for the agitated state (one kick per 100 steps)");
+    errors.add("bench dem: --steps " + std::to_string(o.steps) +
+               " must be a multiple of 100 for the agitated state (one kick per 100 steps)");
   errors.throw_if_any();
   const int threads = o.threads > 0 ? o.threads : std::max(1, omp_get_max_threads());
   omp_set_num_threads(threads);
@@ -204,8 +207,8 @@ nlohmann::json run_benchmark(const BenchmarkOptions& o) {
         {"integration", st.time.integration - before.time.integration}}},
       {"bed", {{"file", bed.file.string()}, {"info", bed.info.contains("bed") ? bed.info["bed"] : nlohmann::json()}}},
       {"stages", engine.describe()},
-      {"command", "fluidbed bench dem --shape " + o.shape + " --state " + o.state + " --threads " + std::to_string(threads) +
-                      " --steps " + std::to_string(o.steps) + " --json"}};
+      {"command", "fluidbed bench dem --shape " + o.shape + " --state " + o.state + " --threads " +
+                      std::to_string(threads) + " --steps " + std::to_string(o.steps) + " --json"}};
   return out;
 }
 

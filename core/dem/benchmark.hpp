@@ -16,10 +16,10 @@
 namespace fluidbed::dem {
 
 struct BenchmarkOptions {
-  std::string shape = "sphere";  //!< sphere | ar4
-  std::string state = "dense";   //!< dense | agitated
-  int threads = 0;               //!< 0: OpenMP default
-  std::int64_t steps = 10000;    //!< timed steps (agitated: a multiple of 100)
+  std::string shape = "sphere";     //!< sphere | ar4
+  std::string state = "dense";      //!< dense | agitated
+  int threads = 0;                  //!< 0: OpenMP default
+  std::int64_t steps = 10000;       //!< timed steps (agitated: a multiple of 100)
   std::filesystem::path cache_dir;  //!< empty: ${XDG_CACHE_HOME:-$HOME/.cache}/fluidbed
 };
 

@@ -33,18 +33,18 @@ struct Soa3Ref {
 template <bool Rod, RollingModel Rolling, bool Update>
 void respond_batch(ContactBatch& b, int n, const ContactLaw& law, double dt, bool limit, double R) {
   const double tiny = 1e-12 * R;
-  const double *__restrict ax = b.a.x, *__restrict ay = b.a.y, *__restrict az = b.a.z;
-  const double *__restrict vx = b.v.x, *__restrict vy = b.v.y, *__restrict vz = b.v.z;
-  const double *__restrict wx = b.w.x, *__restrict wy = b.w.y, *__restrict wz = b.w.z;
-  const double *__restrict dwx = b.dw.x, *__restrict dwy = b.dw.y, *__restrict dwz = b.dw.z;
-  const double *__restrict aix = b.arm_i.x, *__restrict aiy = b.arm_i.y, *__restrict aiz = b.arm_i.z;
-  const double *__restrict ajx = b.arm_j.x, *__restrict ajy = b.arm_j.y, *__restrict ajz = b.arm_j.z;
+  const double* __restrict ax = b.a.x, * __restrict ay = b.a.y, * __restrict az = b.a.z;
+  const double* __restrict vx = b.v.x, * __restrict vy = b.v.y, * __restrict vz = b.v.z;
+  const double* __restrict wx = b.w.x, * __restrict wy = b.w.y, * __restrict wz = b.w.z;
+  const double* __restrict dwx = b.dw.x, * __restrict dwy = b.dw.y, * __restrict dwz = b.dw.z;
+  const double* __restrict aix = b.arm_i.x, * __restrict aiy = b.arm_i.y, * __restrict aiz = b.arm_i.z;
+  const double* __restrict ajx = b.arm_j.x, * __restrict ajy = b.arm_j.y, * __restrict ajz = b.arm_j.z;
   const double* __restrict dl = b.delta.data();
-  double *__restrict sx = b.shear.x, *__restrict sy = b.shear.y, *__restrict sz = b.shear.z;
-  double *__restrict rx = b.roll.x, *__restrict ry = b.roll.y, *__restrict rz = b.roll.z;
-  double *__restrict fx = b.force.x, *__restrict fy = b.force.y, *__restrict fz = b.force.z;
-  double *__restrict tix = b.torque_i.x, *__restrict tiy = b.torque_i.y, *__restrict tiz = b.torque_i.z;
-  double *__restrict tjx = b.torque_j.x, *__restrict tjy = b.torque_j.y, *__restrict tjz = b.torque_j.z;
+  double* __restrict sx = b.shear.x, * __restrict sy = b.shear.y, * __restrict sz = b.shear.z;
+  double* __restrict rx = b.roll.x, * __restrict ry = b.roll.y, * __restrict rz = b.roll.z;
+  double* __restrict fx = b.force.x, * __restrict fy = b.force.y, * __restrict fz = b.force.z;
+  double* __restrict tix = b.torque_i.x, * __restrict tiy = b.torque_i.y, * __restrict tiz = b.torque_i.z;
+  double* __restrict tjx = b.torque_j.x, * __restrict tjy = b.torque_j.y, * __restrict tjz = b.torque_j.z;
   const ContactLaw L = law;
   // straight-line code with initialised locals: GCC 12 does not vectorise struct assignments to
   // locals declared earlier in an omp simd loop
@@ -73,8 +73,8 @@ void respond_batch(ContactBatch& b, int n, const ContactLaw& law, double dt, boo
       const Vec3 nn{ax[c], ay[c], az[c]};
       const Vec3 arm_i{aix[c], aiy[c], aiz[c]}, arm_j{ajx[c], ajy[c], ajz[c]};
       Vec3 shear{sx[c], sy[c], sz[c]}, roll{rx[c], ry[c], rz[c]}, f, m;
-      contact_response<Rolling, Update>(L, dt, limit, nn, dl[c], Vec3{vx[c], vy[c], vz[c]}, Vec3{dwx[c], dwy[c], dwz[c]},
-                                        shear, roll, f, m);
+      contact_response<Rolling, Update>(L, dt, limit, nn, dl[c], Vec3{vx[c], vy[c], vz[c]},
+                                        Vec3{dwx[c], dwy[c], dwz[c]}, shear, roll, f, m);
       const Vec3 ti = cross(arm_i, f) + m, tj = -cross(arm_j, f) - m;
       fx[c] = f.x, fy[c] = f.y, fz[c] = f.z;
       sx[c] = shear.x, sy[c] = shear.y, sz[c] = shear.z;
@@ -103,8 +103,21 @@ struct BatchRefs {
   std::int32_t* __restrict j;
   double* __restrict delta;
   explicit BatchRefs(ContactBatch& b)
-      : a(b.a), v(b.v), w(b.w), dw(b.dw), shear(b.shear), roll(b.roll), arm_i(b.arm_i), arm_j(b.arm_j), force(b.force),
-        torque_i(b.torque_i), torque_j(b.torque_j), k(b.k.data()), i(b.i.data()), j(b.j.data()), delta(b.delta.data()) {}
+      : a(b.a),
+        v(b.v),
+        w(b.w),
+        dw(b.dw),
+        shear(b.shear),
+        roll(b.roll),
+        arm_i(b.arm_i),
+        arm_j(b.arm_j),
+        force(b.force),
+        torque_i(b.torque_i),
+        torque_j(b.torque_j),
+        k(b.k.data()),
+        i(b.i.data()),
+        j(b.j.data()),
+        delta(b.delta.data()) {}
 };
 
 //! The particle arrays the pair loop reads (u: rods only).
@@ -167,8 +180,9 @@ FLUIDBED_HOT void scatter_batch(const BatchRefs& b, int n, const PairRefs& l, Ve
 
 //! Step 4: the wall contacts of rows [first_row, last_row) (few contacts: scalar).
 template <bool Rod, RollingModel Rolling, bool Update>
-FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row, std::int32_t last_row, const ParticleRefs& p,
-                                        Vec3* F, Vec3* T, std::int64_t& wall_contacts, std::int64_t& large) {
+FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row, std::int32_t last_row,
+                                        const ParticleRefs& p, Vec3* F, Vec3* T, std::int64_t& wall_contacts,
+                                        std::int64_t& large) {
   const double R = e.scene.radius, a = e.scene.half_segment, dt = e.params.dt;
   const bool limit = e.params.contact.limit_normal_force;
   const ContactLaw& wl = e.laws.wall;
@@ -396,9 +410,9 @@ void compute_forces_dispatch(Engine::Impl& e, bool update) {
     compute_forces<Rod, Rolling, false>(e);
 }
 
-#define FLUIDBED_DEM_FORCES(ROD, ROLLING)                                            \
-  template void compute_forces<ROD, RollingModel::ROLLING, true>(Engine::Impl&);   \
-  template void compute_forces<ROD, RollingModel::ROLLING, false>(Engine::Impl&);  \
+#define FLUIDBED_DEM_FORCES(ROD, ROLLING)                                         \
+  template void compute_forces<ROD, RollingModel::ROLLING, true>(Engine::Impl&);  \
+  template void compute_forces<ROD, RollingModel::ROLLING, false>(Engine::Impl&); \
   template void compute_forces_dispatch<ROD, RollingModel::ROLLING>(Engine::Impl&, bool);
 FLUIDBED_DEM_FORCES(false, none)
 FLUIDBED_DEM_FORCES(false, epsd2)

@@ -85,9 +85,9 @@ void compute_forces(Engine::Impl& e);
 template <bool Rod, RollingModel Rolling>
 void compute_forces_dispatch(Engine::Impl& e, bool update);
 
-#define FLUIDBED_DEM_FORCES(ROD, ROLLING)                                                   \
-  extern template void compute_forces<ROD, RollingModel::ROLLING, true>(Engine::Impl&);   \
-  extern template void compute_forces<ROD, RollingModel::ROLLING, false>(Engine::Impl&);  \
+#define FLUIDBED_DEM_FORCES(ROD, ROLLING)                                                \
+  extern template void compute_forces<ROD, RollingModel::ROLLING, true>(Engine::Impl&);  \
+  extern template void compute_forces<ROD, RollingModel::ROLLING, false>(Engine::Impl&); \
   extern template void compute_forces_dispatch<ROD, RollingModel::ROLLING>(Engine::Impl&, bool);
 FLUIDBED_DEM_FORCES(false, none)
 FLUIDBED_DEM_FORCES(false, epsd2)

@@ -9,8 +9,8 @@
 
 namespace fluidbed::dem::detail {
 
-bool put_pair_history(const HalfList& list, ContactHistory& h, bool has_roll, std::int32_t i, std::int32_t j, Vec3 shear,
-                      Vec3 roll) {
+bool put_pair_history(const HalfList& list, ContactHistory& h, bool has_roll, std::int32_t i, std::int32_t j,
+                      Vec3 shear, Vec3 roll) {
   orient_pair(i, j, shear, roll);
   const auto b = list.partner.begin() + list.pair_start[i], e = list.partner.begin() + list.pair_start[i + 1];
   const auto it = std::lower_bound(b, e, j);  // rows are ascending
@@ -81,7 +81,8 @@ ContactState export_contact_state(const Engine::Impl& e) {
     }
     for (std::int32_t k = l.wall_start[i]; k < l.wall_start[i + 1]; ++k) {
       if (!h.wall_touching[k]) continue;
-      st.walls.push_back({s.id[i], l.wall_code[k] >> 1, l.wall_code[k] & 1, h.wall_shear[k], has_roll ? h.wall_roll[k] : Vec3{}});
+      st.walls.push_back(
+          {s.id[i], l.wall_code[k] >> 1, l.wall_code[k] & 1, h.wall_shear[k], has_roll ? h.wall_roll[k] : Vec3{}});
     }
   }
   std::sort(st.pairs.begin(), st.pairs.end(),
@@ -97,7 +98,8 @@ void import_contact_state(Engine::Impl& e, const ContactState& st) {
   ParticleStore& s = e.store;
   const std::size_t N = s.size();
   if (st.ids.size() != N || st.force.size() != N || st.torque.size() != N)
-    throw InputError("dem checkpoint: holds " + std::to_string(st.ids.size()) + " particles, the store " + std::to_string(N));
+    throw InputError("dem checkpoint: holds " + std::to_string(st.ids.size()) + " particles, the store " +
+                     std::to_string(N));
   auto index_of = [&]() {
     std::unordered_map<std::int64_t, std::int32_t> map;
     map.reserve(N);

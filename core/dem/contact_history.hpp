@@ -54,8 +54,8 @@ inline void orient_pair(Key& a, Key& b, Vec3& shear, Vec3& roll) {
 
 //! Stores the histories of the pair (i, j), seen from i, into its entry of the half list and marks
 //! it touching (roll only when has_roll). False when the pair is not in the list.
-bool put_pair_history(const HalfList& list, ContactHistory& h, bool has_roll, std::int32_t i, std::int32_t j, Vec3 shear,
-                      Vec3 roll);
+bool put_pair_history(const HalfList& list, ContactHistory& h, bool has_roll, std::int32_t i, std::int32_t j,
+                      Vec3 shear, Vec3 roll);
 
 //! Stores the histories of the wall contact `code` (wall * 2 + cap) of particle i. False when the
 //! contact is not among i's wall candidates.

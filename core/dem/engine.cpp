@@ -27,7 +27,8 @@ void check_store(const Parameters& params, ParticleStore& store) {
   if (N == 0) errors.add("dem: the particle store is empty");
   if (N > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 4))
     errors.add("dem: " + std::to_string(N) + " particles are more than this engine indexes (int32 lists)");
-  if (!(store.mass > 0.0) || !(store.shape.diameter > 0.0)) errors.add("dem: the particle store has no material (set_material)");
+  if (!(store.mass > 0.0) || !(store.shape.diameter > 0.0))
+    errors.add("dem: the particle store has no material (set_material)");
   if (!(params.dt > 0.0)) errors.add("/time/dem_step: must be > 0 s");
   if (!(params.contact.skin > 0.0)) errors.add("/contact/skin: must be > 0 m");
   errors.throw_if_any();
@@ -179,14 +180,14 @@ std::string Engine::describe() const {
       "hydrodynamics: %s; threads %s",
       e.size(), e.store.shape.describe().c_str(), e.params.dt, shortest->kind.c_str(), shortest->steps,
       e.scene.rod ? "rods as axisymmetric tops (angular momentum + axis)" : "scalar rotation", e.list.grid.n[0],
-      e.list.grid.n[1], e.list.grid.n[2], e.list.grid.width[0] * 1e3, c.skin * 1e3, e.scene.rod ? "rod-rod (segment closest points), caps on walls" : "sphere-sphere",
-      c.normal_stiffness, c.tangential_stiffness_ratio, c.restitution, c.wall_restitution, c.tangential_damping_ratio,
-      c.friction, c.wall_friction, c.limit_normal_force ? ", F_n >= 0" : "",
-      c.rolling_model == RollingModel::none
-          ? "none"
-          : (to_string(c.rolling_model) + " mu_r " + printf_g(c.rolling_friction) + " (wall " +
-             printf_g(c.wall_rolling_friction) + ")")
-                .c_str(),
+      e.list.grid.n[1], e.list.grid.n[2], e.list.grid.width[0] * 1e3, c.skin * 1e3,
+      e.scene.rod ? "rod-rod (segment closest points), caps on walls" : "sphere-sphere", c.normal_stiffness,
+      c.tangential_stiffness_ratio, c.restitution, c.wall_restitution, c.tangential_damping_ratio, c.friction,
+      c.wall_friction, c.limit_normal_force ? ", F_n >= 0" : "",
+      c.rolling_model == RollingModel::none ? "none"
+                                            : (to_string(c.rolling_model) + " mu_r " + printf_g(c.rolling_friction) +
+                                               " (wall " + printf_g(c.wall_rolling_friction) + ")")
+                                                  .c_str(),
       e.scene.hydro ? "drag (Crank-Nicolson) + frozen force and torque" : "none", threads.c_str());
   return text;
 }

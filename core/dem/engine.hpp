@@ -35,12 +35,12 @@ struct StageTimes {
 struct Statistics {
   std::int64_t steps = 0;
   std::int64_t rebuilds = 0;
-  std::int64_t pair_contacts = 0;     //!< touching particle pairs at the last force evaluation
-  std::int64_t wall_contacts = 0;     //!< touching wall contacts (rods: per cap) at the last evaluation
-  double contacts_per_particle = 0;   //!< mean coordination number, 2 pair_contacts / N (walls excluded)
-  std::int64_t neighbour_pairs = 0;   //!< entries of the half list
-  std::int64_t particles_outside = 0; //!< centres outside the column after the last step
-  std::int64_t large_overlaps = 0;    //!< contact evaluations with overlap > R so far (bad insertion)
+  std::int64_t pair_contacts = 0;      //!< touching particle pairs at the last force evaluation
+  std::int64_t wall_contacts = 0;      //!< touching wall contacts (rods: per cap) at the last evaluation
+  double contacts_per_particle = 0;    //!< mean coordination number, 2 pair_contacts / N (walls excluded)
+  std::int64_t neighbour_pairs = 0;    //!< entries of the half list
+  std::int64_t particles_outside = 0;  //!< centres outside the column after the last step
+  std::int64_t large_overlaps = 0;     //!< contact evaluations with overlap > R so far (bad insertion)
   StageTimes time;
 };
 
@@ -59,10 +59,10 @@ struct ContactState {
     Vec3 shear, roll;
   };
   std::int64_t step = 0;
-  std::vector<Pair> pairs;              //!< sorted by (id_a, id_b)
-  std::vector<Wall> walls;              //!< sorted by (id, wall, cap)
-  std::vector<std::int64_t> ids;        //!< ascending
-  std::vector<Vec3> force, torque;      //!< of the particle ids[k], at the last evaluation
+  std::vector<Pair> pairs;          //!< sorted by (id_a, id_b)
+  std::vector<Wall> walls;          //!< sorted by (id, wall, cap)
+  std::vector<std::int64_t> ids;    //!< ascending
+  std::vector<Vec3> force, torque;  //!< of the particle ids[k], at the last evaluation
 };
 
 class Engine {

@@ -149,11 +149,12 @@ void final_kick(Engine::Impl& e) {
                   static_cast<long long>(at_step), static_cast<double>(at_step) * e.params.dt);
   } else {
     const Vec3 x = store.position[worst], v = store.velocity[worst];
-    std::snprintf(text, sizeof text,
-                  "dem: non-finite particle state at step %lld (t = %.6g s): first offending particle id %lld, position "
-                  "(%g, %g, %g) m, velocity (%g, %g, %g) m/s; check the time step, the stiffness and the hydrodynamic terms",
-                  static_cast<long long>(at_step), static_cast<double>(at_step) * e.params.dt,
-                  static_cast<long long>(store.id[worst]), x.x, x.y, x.z, v.x, v.y, v.z);
+    std::snprintf(
+        text, sizeof text,
+        "dem: non-finite particle state at step %lld (t = %.6g s): first offending particle id %lld, position "
+        "(%g, %g, %g) m, velocity (%g, %g, %g) m/s; check the time step, the stiffness and the hydrodynamic terms",
+        static_cast<long long>(at_step), static_cast<double>(at_step) * e.params.dt,
+        static_cast<long long>(store.id[worst]), x.x, x.y, x.z, v.x, v.y, v.z);
   }
   throw RunError(text);
 }

@@ -41,7 +41,8 @@ void sort_by_cell(Engine::Impl& e) {
 template <bool Rod>
 void build_rows(const Engine::Impl& e, const Vec3* x, const Vec3* u, double a, std::size_t first, std::size_t last,
                 std::vector<std::int32_t>& out, std::vector<std::int32_t>& count) {
-  const double cut2 = e.scene.pair_cutoff * e.scene.pair_cutoff, centre2 = e.scene.centre_cutoff * e.scene.centre_cutoff;
+  const double cut2 = e.scene.pair_cutoff * e.scene.pair_cutoff,
+               centre2 = e.scene.centre_cutoff * e.scene.centre_cutoff;
   const Grid& grid = e.list.grid;
   const int nx = grid.n[0], ny = grid.n[1], nz = grid.n[2];
   const std::int32_t* cs = e.list.cell_start.data();
@@ -105,7 +106,8 @@ std::size_t build_pair_list(Engine::Impl& e) {
   }
   l.pair_start.assign(N + 1, 0);
   for (int t = 0; t < T; ++t)
-    for (std::size_t i = range[t]; i < range[t + 1]; ++i) l.pair_start[i + 1] = l.pair_start[i] + s.part_count[t][i - range[t]];
+    for (std::size_t i = range[t]; i < range[t + 1]; ++i)
+      l.pair_start[i + 1] = l.pair_start[i] + s.part_count[t][i - range[t]];
   const std::size_t M = static_cast<std::size_t>(l.pair_start[N]);
   l.partner.resize(M);
   for (int t = 0; t < T; ++t)

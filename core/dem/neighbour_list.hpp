@@ -40,7 +40,7 @@ struct Grid {
 //! What the list is built for, fixed at construction: the shape, the cutoffs and the walls.
 struct Scene {
   bool rod = false;
-  bool hydro = false;        //!< the store carries hydrodynamic terms
+  bool hydro = false;  //!< the store carries hydrodynamic terms
   double radius = 0, half_segment = 0;
   double pair_cutoff = 0;    //!< axis distance below which a pair enters the list, 2R + skin [m]
   double centre_cutoff = 0;  //!< centre distance bound of listed pairs, 2R + 2a + skin [m]
@@ -65,7 +65,7 @@ struct HalfList {
 //! The neighbour list as of the last rebuild.
 struct NeighbourList {
   Grid grid;
-  std::vector<std::int32_t> cell_start;      //!< cells + 1: the particles of cell c are [cell_start[c], cell_start[c + 1])
+  std::vector<std::int32_t> cell_start;  //!< cells + 1: the particles of cell c are [cell_start[c], cell_start[c + 1])
   HalfList lists;
   std::vector<Vec3> ref_position, ref_axis;  //!< at the last rebuild (the skin criterion)
 };

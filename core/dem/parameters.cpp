@@ -11,9 +11,12 @@ namespace fluidbed::dem {
 
 std::string to_string(RollingModel model) {
   switch (model) {
-    case RollingModel::none: return "none";
-    case RollingModel::epsd2: return "epsd2";
-    case RollingModel::cdt: return "cdt";
+    case RollingModel::none:
+      return "none";
+    case RollingModel::epsd2:
+      return "epsd2";
+    case RollingModel::cdt:
+      return "cdt";
   }
   return "?";
 }

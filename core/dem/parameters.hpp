@@ -20,27 +20,27 @@ std::string to_string(RollingModel model);
 RollingModel rolling_model_of(const std::string& name);  //!< inverse of to_string; InputError if unknown
 
 struct ContactParameters {
-  double normal_stiffness = 15000.0;            //!< k_n [N/m]
+  double normal_stiffness = 15000.0;              //!< k_n [N/m]
   double tangential_stiffness_ratio = 2.0 / 7.0;  //!< k_t / k_n [-]
-  double restitution = 0.43;                    //!< e, particle-particle [-]
-  double tangential_damping_ratio = 1.0;        //!< gamma_t / gamma_n [-] (1 = LIGGGHTS)
-  double friction = 0.46;                       //!< mu, particle-particle [-]
+  double restitution = 0.43;                      //!< e, particle-particle [-]
+  double tangential_damping_ratio = 1.0;          //!< gamma_t / gamma_n [-] (1 = LIGGGHTS)
+  double friction = 0.46;                         //!< mu, particle-particle [-]
   RollingModel rolling_model = RollingModel::epsd2;
-  double rolling_friction = 0.46;               //!< mu_r, particle-particle [-]
-  double skin = 0.001;                          //!< neighbour-list skin [m]
-  bool limit_normal_force = false;              //!< clamp F_n >= 0 (no dashpot attraction)
-  double wall_restitution = 0.43;               //!< particle-wall overrides
+  double rolling_friction = 0.46;   //!< mu_r, particle-particle [-]
+  double skin = 0.001;              //!< neighbour-list skin [m]
+  bool limit_normal_force = false;  //!< clamp F_n >= 0 (no dashpot attraction)
+  double wall_restitution = 0.43;   //!< particle-wall overrides
   double wall_friction = 0.46;
   double wall_rolling_friction = 0.46;
 };
 
 struct Parameters {
-  double dt = 1e-5;                    //!< DEM step [s]
-  Vec3 gravity{0.0, 0.0, -9.81};       //!< [m/s^2]
-  Vec3 domain{0.15, 0.15, 1.05};       //!< column [0,Lx]x[0,Ly]x[0,Lz]; walls at x, y = 0, L and z = 0 [m]
+  double dt = 1e-5;               //!< DEM step [s]
+  Vec3 gravity{0.0, 0.0, -9.81};  //!< [m/s^2]
+  Vec3 domain{0.15, 0.15, 1.05};  //!< column [0,Lx]x[0,Ly]x[0,Lz]; walls at x, y = 0, L and z = 0 [m]
   ContactParameters contact;
-  bool frozen = false;                 //!< particles do not move (fixed bed): the engine does nothing
-  int threads = 0;                     //!< OpenMP threads; 0: omp_get_max_threads()
+  bool frozen = false;  //!< particles do not move (fixed bed): the engine does nothing
+  int threads = 0;      //!< OpenMP threads; 0: omp_get_max_threads()
   //! Fewer threads are used when each would get fewer particles than this (at least one thread):
   //! a step of a small case is a few microseconds of work per parallel region, and on a shared,
   //! oversubscribed machine each region's barrier can cost a scheduler time slice (docs/dem.md).
@@ -54,16 +54,16 @@ struct Parameters {
 
 //! Constants of one contact kind (particle-particle or particle-wall) for a given particle.
 struct ContactLaw {
-  double kn = 0, kt = 0;          //!< [N/m]
+  double kn = 0, kt = 0;            //!< [N/m]
   double gamma_n = 0, gamma_t = 0;  //!< [N s/m]
-  double mu = 0;                  //!< sliding friction [-]
-  double mu_r = 0;                //!< rolling friction [-]
-  double r_eff = 0;               //!< R* [m]: R/2 particle-particle, R particle-wall (R = sphere or rod radius)
-  double k_roll = 0;              //!< EPSD2 rolling stiffness k_t R*^2 [N m/rad]
-  double roll_cap = 0;            //!< mu_r R* [m]: |M_r| <= roll_cap |F_n|
-  double cdt_torque = 0;          //!< CDT: mu_r k_n R* [N]: |M_r| = cdt_torque delta
-  double inertia_eff = 0;         //!< CDT stabiliser: I_i I_j/(I_i + I_j) (walls I_i) [kg m^2]
-  double m_eff = 0;               //!< translational effective mass [kg]
+  double mu = 0;                    //!< sliding friction [-]
+  double mu_r = 0;                  //!< rolling friction [-]
+  double r_eff = 0;                 //!< R* [m]: R/2 particle-particle, R particle-wall (R = sphere or rod radius)
+  double k_roll = 0;                //!< EPSD2 rolling stiffness k_t R*^2 [N m/rad]
+  double roll_cap = 0;              //!< mu_r R* [m]: |M_r| <= roll_cap |F_n|
+  double cdt_torque = 0;            //!< CDT: mu_r k_n R* [N]: |M_r| = cdt_torque delta
+  double inertia_eff = 0;           //!< CDT stabiliser: I_i I_j/(I_i + I_j) (walls I_i) [kg m^2]
+  double m_eff = 0;                 //!< translational effective mass [kg]
 };
 
 //! zeta = -ln e / sqrt(pi^2 + ln^2 e), the damping ratio that gives restitution e (e in (0, 1]).
@@ -80,10 +80,10 @@ ContactLaws make_contact_laws(const ContactParameters& contact, const ParticleSt
 //! 1/m* = 1/m + a^2/I_t per rod (a = half segment length). gamma is the translational-mass
 //! damping coefficient, as the engine applies it.
 struct ContactTime {
-  std::string kind;    //!< "sphere-sphere", "sphere-wall", "rod tip-tip", "rod tip-wall", "rod side-side", ...
-  double m_eff = 0;    //!< [kg]
-  double duration = 0; //!< t_c [s] (infinite when overdamped)
-  double steps = 0;    //!< t_c / dt
+  std::string kind;     //!< "sphere-sphere", "sphere-wall", "rod tip-tip", "rod tip-wall", "rod side-side", ...
+  double m_eff = 0;     //!< [kg]
+  double duration = 0;  //!< t_c [s] (infinite when overdamped)
+  double steps = 0;     //!< t_c / dt
 };
 std::vector<ContactTime> contact_times(const Parameters& params, const ParticleStore& store);
 

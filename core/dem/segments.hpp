@@ -63,7 +63,8 @@ inline double closest_point_on_segment(const Vec3& x, const Vec3& r_i, const Vec
 }
 
 //! Distance between the two segments.
-inline double segment_distance(const Vec3& r_i, const Vec3& u_i, double a_i, const Vec3& r_j, const Vec3& u_j, double a_j) {
+inline double segment_distance(const Vec3& r_i, const Vec3& u_i, double a_i, const Vec3& r_j, const Vec3& u_j,
+                               double a_j) {
   const Vec3 r = r_j - r_i;
   const auto cp = closest_points(r, u_i, a_i, u_j, a_j);
   return norm(r + cp.t * u_j - cp.s * u_i);

@@ -39,7 +39,6 @@ inline double face_value(double F, double aa, double a, double b, double bb) {
   return F >= 0.0 ? a + 0.5 * limited<C>(a - aa, b - a) : b + 0.5 * limited<C>(b - bb, a - b);
 }
 
-
 }  // namespace
 
 void Exchange::reset(std::size_t cells, bool with_explicit_force, bool with_solids_flux) {
@@ -833,7 +832,8 @@ void Solver::measure(double dt, double t_new, double inlet) {
     else
       msg << "non-finite velocity";
     msg << " at " << lattice[cfl_axis] << "-face (" << i << ", " << j << ", " << k << ") where " << names[cfl_axis]
-        << " = " << printf_g(vel, 4) << " m/s (dt = " << printf_g(dt, 4) << " s, h = " << printf_g(g.spacing(cfl_axis), 4)
+        << " = " << printf_g(vel, 4) << " m/s (dt = " << printf_g(dt, 4)
+        << " s, h = " << printf_g(g.spacing(cfl_axis), 4)
         << " m); reduce /time/cfd_step, or check the exchange terms and the inlet";
     throw RunError(msg.str());
   }

@@ -224,7 +224,8 @@ double Object::double_attribute(const std::string& name) const {
 std::int64_t Object::int_attribute(const std::string& name) const {
   Handle attr = open_attribute(*this, name);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_INTEGER) throw InputError(where() + ": attribute '" + name + "' is not an integer");
+  if (H5Tget_class(type.get()) != H5T_INTEGER)
+    throw InputError(where() + ": attribute '" + name + "' is not an integer");
   const auto v = read_numeric_attribute<std::int64_t>(*this, name, H5T_NATIVE_INT64);
   if (v.size() != 1) throw InputError(where() + ": attribute '" + name + "' is not a single integer");
   return v[0];
@@ -286,7 +287,8 @@ void Dataset::write(std::span<const T> data) {
     throw RunError(where() + ": writing " + std::to_string(data.size()) + " values into a dataset of shape " +
                    dims_text(dims));
   if (data.empty()) return;
-  if (H5Dwrite(id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) fail_write(where(), "write failed");
+  if (H5Dwrite(id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    fail_write(where(), "write failed");
 }
 
 template <Element T>
@@ -295,7 +297,8 @@ void Dataset::append(std::span<const T> data) {
   if (!extendible()) throw RunError(where() + ": append to a dataset that is not extendible");
   const std::size_t row = row_size();
   if (row == 0 || data.size() % row != 0)
-    throw RunError(where() + ": appending " + std::to_string(data.size()) + " values to rows of " + std::to_string(row));
+    throw RunError(where() + ": appending " + std::to_string(data.size()) + " values to rows of " +
+                   std::to_string(row));
   const hsize_t count = data.size() / row;
   if (count == 0) return;
   const hsize_t first = dims[0];
@@ -379,7 +382,9 @@ static H5O_type_t object_type(hid_t loc, const std::string& name) {
   return info.type;
 }
 
-bool Group::has_group(const std::string& name) const { return contains(name) && object_type(id(), name) == H5O_TYPE_GROUP; }
+bool Group::has_group(const std::string& name) const {
+  return contains(name) && object_type(id(), name) == H5O_TYPE_GROUP;
+}
 bool Group::has_dataset(const std::string& name) const {
   return contains(name) && object_type(id(), name) == H5O_TYPE_DATASET;
 }
@@ -419,8 +424,9 @@ Group Group::require_group(const std::string& name) { return has_group(name) ? o
 template <Element T>
 Dataset Group::create_dataset(const std::string& name, const Dims& shape, std::string_view units) {
   const std::string w = file_label(where()) + ":" + child_name(object_name(where()), name);
-  Handle space(shape.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
-               H5Sclose);
+  Handle space(
+      shape.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
+      H5Sclose);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   Handle d(H5Dcreate2(id(), name.c_str(), file_type<T>(), space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
@@ -455,11 +461,15 @@ Dataset Group::create_extendible(const std::string& name, const Dims& row_shape,
 template <Element T>
 Dataset Group::create_stacked(const std::string& name, const Dims& row_shape, const std::vector<std::string>& files,
                               const std::string& source, std::string_view units, T fill) {
-  if (files.empty()) return create_dataset<T>(name, [&] {
-    Dims d{0};
-    d.insert(d.end(), row_shape.begin(), row_shape.end());
-    return d;
-  }(), units);
+  if (files.empty())
+    return create_dataset<T>(
+        name,
+        [&] {
+          Dims d{0};
+          d.insert(d.end(), row_shape.begin(), row_shape.end());
+          return d;
+        }(),
+        units);
   const std::string w = file_label(where()) + ":" + child_name(object_name(where()), name);
   Dims dims{files.size()};
   dims.insert(dims.end(), row_shape.begin(), row_shape.end());
@@ -588,7 +598,8 @@ bool is_hdf5(const std::filesystem::path& path) {
 }
 
 std::vector<Vec3> to_vec3(std::span<const double> xyz, const std::string& where) {
-  if (xyz.size() % 3 != 0) throw InputError(where + ": expected a multiple of 3 values, got " + std::to_string(xyz.size()));
+  if (xyz.size() % 3 != 0)
+    throw InputError(where + ": expected a multiple of 3 values, got " + std::to_string(xyz.size()));
   std::vector<Vec3> out(xyz.size() / 3);
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
   return out;
@@ -596,16 +607,16 @@ std::vector<Vec3> to_vec3(std::span<const double> xyz, const std::string& where)
 
 // ---------------------------------------------------------------- explicit instantiations
 
-#define FLUIDBED_H5_INSTANTIATE(T)                                                                        \
-  template void Dataset::write<T>(std::span<const T>);                                                   \
-  template void Dataset::append<T>(std::span<const T>);                                                  \
-  template std::vector<T> Dataset::read<T>() const;                                                      \
-  template std::vector<T> Dataset::read_rows<T>(hsize_t, hsize_t) const;                                 \
-  template Dataset Group::create_dataset<T>(const std::string&, const Dims&, std::string_view);          \
-  template Dataset Group::create_extendible<T>(const std::string&, const Dims&, std::string_view, hsize_t); \
+#define FLUIDBED_H5_INSTANTIATE(T)                                                                                 \
+  template void Dataset::write<T>(std::span<const T>);                                                             \
+  template void Dataset::append<T>(std::span<const T>);                                                            \
+  template std::vector<T> Dataset::read<T>() const;                                                                \
+  template std::vector<T> Dataset::read_rows<T>(hsize_t, hsize_t) const;                                           \
+  template Dataset Group::create_dataset<T>(const std::string&, const Dims&, std::string_view);                    \
+  template Dataset Group::create_extendible<T>(const std::string&, const Dims&, std::string_view, hsize_t);        \
   template Dataset Group::write_dataset<T>(const std::string&, const Dims&, std::span<const T>, std::string_view); \
-  template std::vector<T> Group::read_dataset<T>(const std::string&, Dims*) const;                          \
-  template Dataset Group::create_stacked<T>(const std::string&, const Dims&, const std::vector<std::string>&, \
+  template std::vector<T> Group::read_dataset<T>(const std::string&, Dims*) const;                                 \
+  template Dataset Group::create_stacked<T>(const std::string&, const Dims&, const std::vector<std::string>&,      \
                                             const std::string&, std::string_view, T);
 
 FLUIDBED_H5_INSTANTIATE(double)

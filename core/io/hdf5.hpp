@@ -31,7 +31,7 @@ namespace fluidbed::h5 {
 //! The element types a dataset of this layer holds.
 template <class T>
 concept Element = std::same_as<T, double> || std::same_as<T, std::int64_t> || std::same_as<T, std::int32_t> ||
-                  std::same_as<T, std::uint8_t>;
+    std::same_as<T, std::uint8_t>;
 
 using Dims = std::vector<hsize_t>;
 
@@ -75,7 +75,9 @@ class Object {
   // Writing replaces an attribute of the same name. Strings are variable-length UTF-8 (h5py reads str).
   void set_attribute(const std::string& name, std::string_view value);
   void set_attribute(const std::string& name, const char* value) { set_attribute(name, std::string_view(value)); }
-  void set_attribute(const std::string& name, const std::string& value) { set_attribute(name, std::string_view(value)); }
+  void set_attribute(const std::string& name, const std::string& value) {
+    set_attribute(name, std::string_view(value));
+  }
   void set_attribute(const std::string& name, double value);
   void set_attribute(const std::string& name, std::int64_t value);
   void set_attribute(const std::string& name, const std::vector<double>& values);

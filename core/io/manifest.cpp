@@ -43,7 +43,8 @@ nlohmann::json make_manifest(const ManifestInput& in) {
   m["host"] = host;
   m["start_time"] = utc_timestamp();
   m["command_line"] = in.command_line;
-  m["case_file"] = in.case_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::filesystem::absolute(in.case_file).string());
+  m["case_file"] =
+      in.case_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::filesystem::absolute(in.case_file).string());
   m["overrides"] = in.overrides;
   m["bed"] = in.bed;
   m["resumes"] = nlohmann::json::array();

@@ -11,9 +11,9 @@
 namespace fluidbed::io {
 
 struct ManifestInput {
-  std::filesystem::path case_file;                  //!< as given on the command line
-  std::vector<std::string> command_line;            //!< argv
-  std::vector<std::string> overrides;               //!< the --set arguments
+  std::filesystem::path case_file;        //!< as given on the command line
+  std::vector<std::string> command_line;  //!< argv
+  std::vector<std::string> overrides;     //!< the --set arguments
   int threads = 1;
   std::int64_t seed = 0;                            //!< /seed
   std::vector<std::filesystem::path> plugin_files;  //!< libraries of the models the case uses

@@ -77,7 +77,8 @@ void Series::set(const std::string& name, const Vec3& value) {
 void Series::commit() {
   if (!open_) throw RunError("series: commit() without begin()");
   for (std::size_t k = 0; k < columns_.size(); ++k)
-    if (!staged_[k]) throw RunError("series: column '" + columns_[k].name + "' not set at t = " + std::to_string(time_.back()));
+    if (!staged_[k])
+      throw RunError("series: column '" + columns_[k].name + "' not set at t = " + std::to_string(time_.back()));
   open_ = false;
 }
 
@@ -94,7 +95,8 @@ void Series::assign_rows(const Series& other) {
     throw InputError("series: " + std::to_string(other.columns_.size()) + " columns where " +
                      std::to_string(columns_.size()) + " are expected");
   for (auto& c : columns_) {
-    const auto it = std::find_if(other.columns_.begin(), other.columns_.end(), [&](const Column& o) { return o.name == c.name; });
+    const auto it =
+        std::find_if(other.columns_.begin(), other.columns_.end(), [&](const Column& o) { return o.name == c.name; });
     if (it == other.columns_.end()) throw InputError("series: column '" + c.name + "' is missing");
     if (it->width != c.width || it->units != c.units)
       throw InputError("series: column '" + c.name + "' has width " + std::to_string(it->width) + " and units '" +
@@ -147,9 +149,11 @@ void set_json_attribute(h5::Object& obj, const std::string& key, const nlohmann:
     obj.set_attribute(key, v.get<double>());
   } else if (v.is_string()) {
     obj.set_attribute(key, v.get<std::string>());
-  } else if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& x) { return x.is_number_integer(); })) {
+  } else if (v.is_array() && !v.empty() &&
+             std::all_of(v.begin(), v.end(), [](const auto& x) { return x.is_number_integer(); })) {
     obj.set_attribute(key, v.get<std::vector<std::int64_t>>());
-  } else if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& x) { return x.is_number(); })) {
+  } else if (v.is_array() && !v.empty() &&
+             std::all_of(v.begin(), v.end(), [](const auto& x) { return x.is_number(); })) {
     obj.set_attribute(key, v.get<std::vector<double>>());
   } else {
     obj.set_attribute(key, v.dump());
@@ -165,20 +169,20 @@ void ResultsFolder::prepare_new(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError(dir.string() + ": exists and is not a folder; choose another --out");
+    if (!fs::is_directory(dir, ec))
+      throw InputError(dir.string() + ": exists and is not a folder; choose another --out");
     const nlohmann::json summary = read_summary(dir);
     if (summary.is_object() && summary.value("status", "") == "finished")
       throw InputError(dir.string() + ": holds a finished run; choose another --out or remove the folder");
     if (fs::exists(dir / names::checkpoint, ec))
-      throw InputError(dir.string() + ": holds an unfinished run; continue it with `fluidbed run --resume " + dir.string() +
-                       "` or remove the folder");
+      throw InputError(dir.string() + ": holds an unfinished run; continue it with `fluidbed run --resume " +
+                       dir.string() + "` or remove the folder");
     // A folder with nothing but an empty snapshots/ (a run that never started) is reused.
     bool empty = true;
     for (const auto& entry : fs::directory_iterator(dir, ec))
       empty = empty && entry.path().filename() == names::snapshots && fs::is_directory(entry.path(), ec) &&
               fs::is_empty(entry.path(), ec);
-    if (!empty)
-      throw InputError(dir.string() + ": exists and is not empty; choose another --out or remove the folder");
+    if (!empty) throw InputError(dir.string() + ": exists and is not empty; choose another --out or remove the folder");
   }
   fs::create_directories(dir / names::snapshots, ec);
   if (ec) throw InputError(dir.string() + ": cannot create the results folder: " + ec.message());
@@ -216,7 +220,8 @@ void ResultsFolder::write_particle_snapshot(double time, const ParticleStore& st
     f.write_dataset<std::uint8_t>("colour", {n}, colour, "1");
     f.write_dataset<double>("position", {n, 3}, h5::as_doubles(gather3(store.position)), "m");
     f.write_dataset<double>("velocity", {n, 3}, h5::as_doubles(gather3(store.velocity)), "m/s");
-    if (store.omega.size() == n) f.write_dataset<double>("omega", {n, 3}, h5::as_doubles(gather3(store.omega)), "rad/s");
+    if (store.omega.size() == n)
+      f.write_dataset<double>("omega", {n, 3}, h5::as_doubles(gather3(store.omega)), "rad/s");
     if (header_.shape.is_rod()) f.write_dataset<double>("axis", {n, 3}, h5::as_doubles(gather3(store.axis)), "1");
   });
   particle_times_.push_back(time);
@@ -230,7 +235,8 @@ void ResultsFolder::write_fluid_snapshot(double time, const FluidSnapshot& fluid
       fluid.velocity.size() != cells)
     throw RunError("results: fluid snapshot does not match the grid " + std::to_string(g.cells[0]) + " x " +
                    std::to_string(g.cells[1]) + " x " + std::to_string(g.cells[2]));
-  const h5::Dims dims{static_cast<hsize_t>(g.cells[2]), static_cast<hsize_t>(g.cells[1]), static_cast<hsize_t>(g.cells[0])};
+  const h5::Dims dims{static_cast<hsize_t>(g.cells[2]), static_cast<hsize_t>(g.cells[1]),
+                      static_cast<hsize_t>(g.cells[0])};
   const std::size_t index = fluid_times_.size();
   h5::write_atomically(dir_ / fluid_snapshot_name(index), [&](h5::File& f) {
     f.set_attribute("format", "fluidbed fluid snapshot");
@@ -279,7 +285,8 @@ void ResultsFolder::publish() {
       fl.write_dataset<double>("time", {fluid_times_.size()}, fluid_times_, "s");
       std::vector<std::string> ffiles;
       for (std::size_t t = 0; t < fluid_times_.size(); ++t) ffiles.push_back(fluid_snapshot_name(t));
-      const h5::Dims dims{static_cast<hsize_t>(g.cells[2]), static_cast<hsize_t>(g.cells[1]), static_cast<hsize_t>(g.cells[0])};
+      const h5::Dims dims{static_cast<hsize_t>(g.cells[2]), static_cast<hsize_t>(g.cells[1]),
+                          static_cast<hsize_t>(g.cells[0])};
       fl.create_stacked<double>("fluid_fraction", dims, ffiles, "fluid_fraction", "1", nan);
       fl.create_stacked<double>("pressure", dims, ffiles, "pressure", "Pa", nan);
       fl.create_stacked<double>("velocity", {dims[0], dims[1], dims[2], 3}, ffiles, "velocity", "m/s", nan);
@@ -297,8 +304,8 @@ void ResultsFolder::publish() {
 void ResultsFolder::write_xdmf() const {
   const std::size_t n = header_.particle_count;
   auto item = [](const std::string& dims, const char* type, int precision, const std::string& ref) {
-    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" + std::to_string(precision) +
-           "\" Format=\"HDF\">" + ref + "</DataItem>";
+    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
+           std::to_string(precision) + "\" Format=\"HDF\">" + ref + "</DataItem>";
   };
   {
     std::ostringstream x;
@@ -330,7 +337,8 @@ void ResultsFolder::write_xdmf() const {
   if (!header_.fluid) return;
   const FluidGrid& g = *header_.fluid;
   std::ostringstream x;
-  const std::string cells = std::to_string(g.cells[2]) + " " + std::to_string(g.cells[1]) + " " + std::to_string(g.cells[0]);
+  const std::string cells =
+      std::to_string(g.cells[2]) + " " + std::to_string(g.cells[1]) + " " + std::to_string(g.cells[0]);
   const std::string nodes =
       std::to_string(g.cells[2] + 1) + " " + std::to_string(g.cells[1] + 1) + " " + std::to_string(g.cells[0] + 1);
   x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
@@ -342,11 +350,12 @@ void ResultsFolder::write_xdmf() const {
       << "    <Time Value=\"" << json_number_text(fluid_times_[t]) << "\"/>\n"
       << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes << "\"/>\n"
       << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-      << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">" << json_number_text(g.origin.z)
-      << " " << json_number_text(g.origin.y) << " " << json_number_text(g.origin.x) << "</DataItem>\n"
       << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">"
-      << json_number_text(g.cell_size.z) << " " << json_number_text(g.cell_size.y) << " " << json_number_text(g.cell_size.x)
-      << "</DataItem>\n    </Geometry>\n"
+      << json_number_text(g.origin.z) << " " << json_number_text(g.origin.y) << " " << json_number_text(g.origin.x)
+      << "</DataItem>\n"
+      << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">"
+      << json_number_text(g.cell_size.z) << " " << json_number_text(g.cell_size.y) << " "
+      << json_number_text(g.cell_size.x) << "</DataItem>\n    </Geometry>\n"
       << "    <Attribute Name=\"fluid_fraction\" AttributeType=\"Scalar\" Center=\"Cell\">"
       << item(cells, "Float", 8, file + ":/fluid_fraction") << "</Attribute>\n"
       << "    <Attribute Name=\"pressure\" AttributeType=\"Scalar\" Center=\"Cell\">"

@@ -58,9 +58,9 @@ struct FluidGrid {
 //! the C-order nz x ny x nx (x 3) arrays of results.h5.
 struct FluidSnapshot {
   FluidGrid grid;
-  std::vector<double> fluid_fraction; //!< [-]
-  std::vector<double> pressure;       //!< p', the pressure without the hydrostatic head of the gas [Pa]
-  std::vector<Vec3> velocity;         //!< cell-centred interstitial gas velocity [m/s]
+  std::vector<double> fluid_fraction;  //!< [-]
+  std::vector<double> pressure;        //!< p', the pressure without the hydrostatic head of the gas [Pa]
+  std::vector<Vec3> velocity;          //!< cell-centred interstitial gas velocity [m/s]
 };
 
 //! Time series: a time column and named columns of doubles, `width` values per sample (1 or 3).
@@ -74,7 +74,8 @@ class Series {
   };
 
   //! Declares a column (before the first sample). `note` is stored as an attribute (e.g. "no fluid").
-  void add_column(const std::string& name, const std::string& units, std::size_t width = 1, const std::string& note = "");
+  void add_column(const std::string& name, const std::string& units, std::size_t width = 1,
+                  const std::string& note = "");
   bool has_column(const std::string& name) const;
 
   //! Starts a sample at `time`; then set() every column once and commit().
@@ -110,13 +111,13 @@ class Series {
 
 //! What results.h5 says about the run as a whole.
 struct ResultsHeader {
-  nlohmann::json case_json;   //!< the fully merged case, stored as the root attribute `case`
+  nlohmann::json case_json;  //!< the fully merged case, stored as the root attribute `case`
   Shape shape;
-  double density = 0.0;       //!< [kg/m^3]
-  double particle_mass = 0.0; //!< [kg]
+  double density = 0.0;        //!< [kg/m^3]
+  double particle_mass = 0.0;  //!< [kg]
   std::size_t particle_count = 0;
-  Vec3 domain{0.15, 0.15, 1.05};  //!< [m]
-  std::optional<FluidGrid> fluid; //!< none: a DEM-only case (no /fluid group, no fluid.xdmf)
+  Vec3 domain{0.15, 0.15, 1.05};   //!< [m]
+  std::optional<FluidGrid> fluid;  //!< none: a DEM-only case (no /fluid group, no fluid.xdmf)
 };
 
 class ResultsFolder {

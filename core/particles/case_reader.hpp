@@ -12,9 +12,9 @@ namespace fluidbed {
 
 struct ParticleBlock {
   Shape shape;
-  double density = 0.0;    //!< [kg/m^3]
+  double density = 0.0;  //!< [kg/m^3]
   std::size_t count = 0;
-  bool frozen = false;     //!< /particles/frozen: particles do not move (fixed bed)
+  bool frozen = false;  //!< /particles/frozen: particles do not move (fixed bed)
 };
 
 //! /particles/{count, shape, diameter, length, density, frozen}.

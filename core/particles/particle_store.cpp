@@ -99,7 +99,10 @@ void permute(ParticleStore& store, std::span<const std::uint32_t> order, Permute
 #pragma omp parallel sections if (order.size() >= 20000)
   {
 #pragma omp section
-    { gather(store.id, order, t.id); gather(store.colour, order, t.colour); }
+    {
+      gather(store.id, order, t.id);
+      gather(store.colour, order, t.colour);
+    }
 #pragma omp section
     gather(store.position, order, t.position);
 #pragma omp section
@@ -107,20 +110,33 @@ void permute(ParticleStore& store, std::span<const std::uint32_t> order, Permute
 #pragma omp section
     gather(store.omega, order, t.omega);
 #pragma omp section
-    { gather(store.axis, order, t.axis); gather(store.angular_momentum, order, t.angular_momentum); }
+    {
+      gather(store.axis, order, t.axis);
+      gather(store.angular_momentum, order, t.angular_momentum);
+    }
 #pragma omp section
-    { gather(store.force, order, t.force); gather(store.torque, order, t.torque); }
+    {
+      gather(store.force, order, t.force);
+      gather(store.torque, order, t.torque);
+    }
 #pragma omp section
-    { gather(store.drag_beta, order, t.drag_beta); gather(store.fluid_velocity, order, t.fluid_velocity); }
+    {
+      gather(store.drag_beta, order, t.drag_beta);
+      gather(store.fluid_velocity, order, t.fluid_velocity);
+    }
 #pragma omp section
-    { gather(store.hydro_force, order, t.hydro_force); gather(store.hydro_torque, order, t.hydro_torque); }
+    {
+      gather(store.hydro_force, order, t.hydro_force);
+      gather(store.hydro_torque, order, t.hydro_torque);
+    }
   }
 }
 
 void permute(ParticleStore& store, std::span<const std::uint32_t> order) {
   const std::size_t n = store.size();
-  if (order.size() != n) throw std::invalid_argument("permute: order has " + std::to_string(order.size()) +
-                                                     " entries for " + std::to_string(n) + " particles");
+  if (order.size() != n)
+    throw std::invalid_argument("permute: order has " + std::to_string(order.size()) + " entries for " +
+                                std::to_string(n) + " particles");
   std::vector<char> seen(n, 0);
   for (auto k : order) {
     if (k >= n || seen[k]) throw std::invalid_argument("permute: order is not a permutation");

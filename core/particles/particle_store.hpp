@@ -39,12 +39,12 @@ struct ParticleStore {
   double inertia_transverse = 0.0;  //!< [kg m^2]
 
   // --- per-particle state
-  std::vector<std::int64_t> id;      //!< stable identity; output is sorted by it
-  std::vector<std::uint8_t> colour;  //!< 0 or 1 (mixing analysis)
-  std::vector<Vec3> position;        //!< centre [m]
-  std::vector<Vec3> velocity;        //!< [m/s]
-  std::vector<Vec3> omega;           //!< angular velocity, space frame [rad/s]
-  std::vector<Vec3> axis;            //!< unit axis (rods only)
+  std::vector<std::int64_t> id;        //!< stable identity; output is sorted by it
+  std::vector<std::uint8_t> colour;    //!< 0 or 1 (mixing analysis)
+  std::vector<Vec3> position;          //!< centre [m]
+  std::vector<Vec3> velocity;          //!< [m/s]
+  std::vector<Vec3> omega;             //!< angular velocity, space frame [rad/s]
+  std::vector<Vec3> axis;              //!< unit axis (rods only)
   std::vector<Vec3> angular_momentum;  //!< space frame [kg m^2/s] (rods only)
 
   // --- per-step accumulators (contacts + body forces). The DEM engine keeps here the contact
@@ -54,10 +54,10 @@ struct ParticleStore {
   std::vector<Vec3> torque;  //!< [N m]
 
   // --- hydrodynamic terms, set by the coupling once per fluid step and held over the DEM sub-cycle
-  std::vector<double> drag_beta;        //!< beta [kg/s]: F_D = beta (u_f - v), re-applied every DEM step
-  std::vector<Vec3> fluid_velocity;     //!< u_f at the particle [m/s]
-  std::vector<Vec3> hydro_force;        //!< frozen explicit force: lift + pressure gradient + buoyancy [N]
-  std::vector<Vec3> hydro_torque;       //!< frozen hydrodynamic torque [N m]
+  std::vector<double> drag_beta;     //!< beta [kg/s]: F_D = beta (u_f - v), re-applied every DEM step
+  std::vector<Vec3> fluid_velocity;  //!< u_f at the particle [m/s]
+  std::vector<Vec3> hydro_force;     //!< frozen explicit force: lift + pressure gradient + buoyancy [N]
+  std::vector<Vec3> hydro_torque;    //!< frozen hydrodynamic torque [N m]
 
   std::size_t size() const noexcept { return id.size(); }
   bool has_hydrodynamics() const noexcept { return !drag_beta.empty(); }
@@ -96,6 +96,5 @@ void permute(ParticleStore& store, std::span<const std::uint32_t> order, Permute
 
 //! The permutation that sorts the store by id (for output, which is always in id order).
 std::vector<std::uint32_t> order_by_id(const ParticleStore& store);
-
 
 }  // namespace fluidbed

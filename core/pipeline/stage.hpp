@@ -45,9 +45,7 @@ class CouplingStage {
 
   //! The fluid grid of results.h5 (at most one stage has one) and its snapshot at the current time.
   virtual std::optional<io::FluidGrid> fluid_grid() const { return std::nullopt; }
-  virtual io::FluidSnapshot fluid_snapshot() const {
-    throw RunError("stage " + name() + ": has no fluid snapshot");
-  }
+  virtual io::FluidSnapshot fluid_snapshot() const { throw RunError("stage " + name() + ": has no fluid snapshot"); }
 
   //! Everything the stage needs to continue bit-identically after a resume.
   virtual void save(h5::Group& /*group*/) const {}

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-
 namespace fluidbed {
 
 DragModel::DragModel(const ModelRegistry& registry, const std::string& name, const nlohmann::json& params,
@@ -18,7 +17,8 @@ DragModel::DragModel(const ModelRegistry& registry, const std::string& name, con
     const std::string voidage_name = params_.at("voidage").get<std::string>();
     const ModelInfo& v = registry.require(Family::voidage, voidage_name, where + "/params/voidage");
     ErrorList verrors;
-    const nlohmann::json vparams = registry.resolve_params(v, nlohmann::json::object(), where + "/params/voidage", verrors);
+    const nlohmann::json vparams =
+        registry.resolve_params(v, nlohmann::json::object(), where + "/params/voidage", verrors);
     verrors.throw_if_any();
     voidage_ = registry.create(v, vparams, shape, where + "/params/voidage");
     needs_ |= v.needs;
@@ -71,7 +71,9 @@ Hydrodynamics Hydrodynamics::from_json(const ModelRegistry& registry, const nloh
       throw InputError(where + "/" + family + ": expected {\"model\": name, \"params\": {...}} or null");
     return &e;
   };
-  auto params_of = [](const nlohmann::json& e) { return e.contains("params") ? e.at("params") : nlohmann::json::object(); };
+  auto params_of = [](const nlohmann::json& e) {
+    return e.contains("params") ? e.at("params") : nlohmann::json::object();
+  };
   if (const auto* e = entry("drag"))
     h.drag.emplace(registry, e->at("model").get<std::string>(), params_of(*e), shape, where + "/drag");
   for (auto [family, slot] : {std::pair{Family::lift, &h.lift}, std::pair{Family::torque, &h.torque}}) {

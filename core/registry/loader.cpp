@@ -35,7 +35,8 @@ struct ModelRegistry::Library {
 namespace {
 
 // The size of the version-1.0 model descriptor: a plugin's struct_size must cover it.
-constexpr std::size_t kModelDescSize10 = offsetof(fluidbed_model_desc, evaluate) + sizeof(fluidbed_model_desc::evaluate);
+constexpr std::size_t kModelDescSize10 =
+    offsetof(fluidbed_model_desc, evaluate) + sizeof(fluidbed_model_desc::evaluate);
 
 bool is_snake_case(const char* text) {
   if (!text || !*text) return false;
@@ -78,7 +79,8 @@ std::string read_param(const fluidbed_param_desc& d, ParamSchema& p) {
   const nlohmann::json& v = p.default_value;
   bool type_ok = false;
   if (p.type == "number") type_ok = v.is_number();
-  if (p.type == "integer") type_ok = v.is_number_integer() || (v.is_number() && v.get<double>() == std::floor(v.get<double>()));
+  if (p.type == "integer")
+    type_ok = v.is_number_integer() || (v.is_number() && v.get<double>() == std::floor(v.get<double>()));
   if (p.type == "boolean") type_ok = v.is_boolean();
   if (p.type == "string") type_ok = v.is_string();
   if (p.type == "object") type_ok = v.is_object();
@@ -103,7 +105,8 @@ std::string read_model(const fluidbed_model_desc* d, ModelInfo& m) {
   if (!family) return label + " has family '" + text_or_empty(d->family) + "'; valid: " + join(family_names());
   if (!is_snake_case(d->name)) return label + ": the name must be snake_case (a-z, 0-9, _), starting with a letter";
   if (!d->create || !d->destroy || !d->evaluate) return label + ": create, destroy and evaluate must all be set";
-  if (d->param_count > 0 && !d->params) return label + ": param_count is " + std::to_string(d->param_count) + " but params is null";
+  if (d->param_count > 0 && !d->params)
+    return label + ": param_count is " + std::to_string(d->param_count) + " but params is null";
   m.family = *family;
   m.name = name;
   m.version = text_or_empty(d->version);
@@ -162,8 +165,8 @@ struct LoadSession {
 namespace {
 
 struct HostContext {
-  std::string origin;       //!< the plugin file, for log lines
-  std::string short_name;   //!< its file name
+  std::string origin;              //!< the plugin file, for log lines
+  std::string short_name;          //!< its file name
   LoadSession* session = nullptr;  //!< only while fluidbed_plugin_entry runs
   std::mutex mutex;
 };
@@ -173,10 +176,18 @@ void host_log(void* context, int level, const char* message) {
   const std::string who = ctx ? ctx->short_name : std::string("plugin");
   const std::string text = message ? message : "";
   switch (level) {
-    case FLUIDBED_LOG_DEBUG: spdlog::debug("{}: {}", who, text); break;
-    case FLUIDBED_LOG_WARN: spdlog::warn("{}: {}", who, text); break;
-    case FLUIDBED_LOG_ERROR: spdlog::error("{}: {}", who, text); break;
-    default: spdlog::info("{}: {}", who, text); break;
+    case FLUIDBED_LOG_DEBUG:
+      spdlog::debug("{}: {}", who, text);
+      break;
+    case FLUIDBED_LOG_WARN:
+      spdlog::warn("{}: {}", who, text);
+      break;
+    case FLUIDBED_LOG_ERROR:
+      spdlog::error("{}: {}", who, text);
+      break;
+    default:
+      spdlog::info("{}: {}", who, text);
+      break;
   }
 }
 
@@ -251,7 +262,8 @@ std::vector<std::string> ModelRegistry::load_all(const std::vector<fs::path>& se
     const std::string name = file.filename().string();
     for (const auto& l : libraries_) {
       if (l->file_name == name) {
-        if (fs::path(l->path) != file) spdlog::debug("plugin {}: skipped, already loaded from {}", file.string(), l->path);
+        if (fs::path(l->path) != file)
+          spdlog::debug("plugin {}: skipped, already loaded from {}", file.string(), l->path);
         return;
       }
     }
@@ -308,7 +320,8 @@ void ModelRegistry::load_library(const fs::path& file) {
   auto* context = new HostContext;  // never freed: the plugin may keep the host table (see LoadSession)
   context->origin = where;
   context->short_name = file.filename().string();
-  auto* host = new fluidbed_host{FLUIDBED_ABI_MAJOR, FLUIDBED_ABI_MINOR, sizeof(fluidbed_host), context, &host_log, &host_register};
+  auto* host = new fluidbed_host{FLUIDBED_ABI_MAJOR, FLUIDBED_ABI_MINOR, sizeof(fluidbed_host), context,
+                                 &host_log,          &host_register};
 
   LoadSession session;
   session.registry = this;

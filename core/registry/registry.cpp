@@ -14,10 +14,14 @@ namespace fluidbed {
 
 std::string to_string(Family family) {
   switch (family) {
-    case Family::drag: return "drag";
-    case Family::lift: return "lift";
-    case Family::torque: return "torque";
-    case Family::voidage: return "voidage";
+    case Family::drag:
+      return "drag";
+    case Family::lift:
+      return "lift";
+    case Family::torque:
+      return "torque";
+    case Family::voidage:
+      return "voidage";
   }
   return "unknown";
 }
@@ -60,9 +64,14 @@ std::string format_range(double lo, double hi) {
 }  // namespace
 
 nlohmann::json ParamSchema::to_json() const {
-  nlohmann::json j{{"name", name},         {"type", type},           {"default", default_value},
-                   {"units", units},       {"minimum", bound_json(minimum)}, {"maximum", bound_json(maximum)},
-                   {"choices", choices},   {"doc", doc}};
+  nlohmann::json j{{"name", name},
+                   {"type", type},
+                   {"default", default_value},
+                   {"units", units},
+                   {"minimum", bound_json(minimum)},
+                   {"maximum", bound_json(maximum)},
+                   {"choices", choices},
+                   {"doc", doc}};
   return j;
 }
 
@@ -77,9 +86,9 @@ std::string ModelInfo::label() const { return to_string(family) + " model '" + n
 nlohmann::json ModelInfo::to_json() const {
   nlohmann::json parameters = nlohmann::json::array();
   for (const auto& p : params) parameters.push_back(p.to_json());
-  return {{"family", to_string(family)}, {"name", name},         {"origin", origin},
-          {"version", version},          {"summary", summary},   {"citation", citation},
-          {"validity", validity},        {"needs", needs_names(needs)}, {"parameters", parameters}};
+  return {{"family", to_string(family)}, {"name", name},         {"origin", origin},     {"version", version},
+          {"summary", summary},          {"citation", citation}, {"validity", validity}, {"needs", needs_names(needs)},
+          {"parameters", parameters}};
 }
 
 // --- ModelInstance ---------------------------------------------------------------------------
@@ -95,8 +104,8 @@ void ModelInstance::evaluate(const fluidbed_batch& batch, fluidbed_result& resul
   if (status != FLUIDBED_OK) {
     error.message[sizeof(error.message) - 1] = '\0';
     throw RunError(info_->label() + " (" + info_->origin + "): " +
-                   (error.message[0] ? std::string(error.message) : "evaluate failed without a message (status " +
-                                                                        std::to_string(status) + ")"));
+                   (error.message[0] ? std::string(error.message)
+                                     : "evaluate failed without a message (status " + std::to_string(status) + ")"));
   }
   if (result.outside_validity >= before)
     outside_validity_.fetch_add(result.outside_validity - before, std::memory_order_relaxed);
@@ -267,7 +276,8 @@ std::unique_ptr<ModelInstance> ModelRegistry::create(const ModelInfo& model, con
   const int status = model.desc->create(text.c_str(), &shape, &handle, &error);
   if (status != FLUIDBED_OK || !handle) {
     error.message[sizeof(error.message) - 1] = '\0';
-    if (status == FLUIDBED_OK && handle == nullptr) std::snprintf(error.message, sizeof(error.message), "%s", "create returned no instance");
+    if (status == FLUIDBED_OK && handle == nullptr)
+      std::snprintf(error.message, sizeof(error.message), "%s", "create returned no instance");
     if (status != FLUIDBED_OK && handle && model.desc->destroy) model.desc->destroy(handle);
     const std::string prefix = where.empty() ? "" : where + ": ";
     throw InputError(prefix + model.label() + " refused: " +

@@ -36,8 +36,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, const std::functio
   if (!f.has_attribute("format") || f.string_attribute("format") != checkpoint_format)
     throw InputError(path.string() + ": not a fluidbed checkpoint");
   if (f.int_attribute("format_version") > checkpoint_version)
-    throw InputError(path.string() + ": checkpoint format version " + std::to_string(f.int_attribute("format_version")) +
-                     " is newer than this fluidbed reads (" + std::to_string(checkpoint_version) + ")");
+    throw InputError(path.string() + ": checkpoint format version " +
+                     std::to_string(f.int_attribute("format_version")) + " is newer than this fluidbed reads (" +
+                     std::to_string(checkpoint_version) + ")");
   Checkpoint cp;
   cp.step = f.int_attribute("step");
   cp.time = f.double_attribute("time");

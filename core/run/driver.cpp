@@ -155,7 +155,7 @@ class Progress {
 struct StageClock {
   double dem = 0.0, analysis = 0.0, output = 0.0, checkpoint = 0.0;
   double dem_neighbour = 0.0, dem_forces = 0.0, dem_integration = 0.0;  // the engine's own split
-  std::map<std::string, double> coupling;                                // per coupling stage
+  std::map<std::string, double> coupling;                               // per coupling stage
 
   nlohmann::json to_json() const {
     nlohmann::json j = {{"dem", dem},
@@ -192,7 +192,9 @@ class DemStepper {
     if (store.size() > 0) engine_ = std::make_unique<dem::Engine>(params, store);
   }
   void step(std::int64_t count) { engine_ ? engine_->step(count) : void(steps_ += count); }
-  void force_rebuild() { if (engine_) engine_->force_rebuild(); }
+  void force_rebuild() {
+    if (engine_) engine_->force_rebuild();
+  }
   std::int64_t step_count() const { return engine_ ? engine_->step_count() : steps_; }
   double time() const { return engine_ ? engine_->time() : static_cast<double>(steps_) * dt_; }
   double kinetic_energy() const { return engine_ ? engine_->kinetic_energy() : 0.0; }
@@ -205,7 +207,9 @@ class DemStepper {
     s.step = steps_;
     return s;
   }
-  void import_state(const dem::ContactState& state) { engine_ ? engine_->import_state(state) : void(steps_ = state.step); }
+  void import_state(const dem::ContactState& state) {
+    engine_ ? engine_->import_state(state) : void(steps_ = state.step);
+  }
 
  private:
   double dt_;
@@ -318,10 +322,9 @@ class Simulation {
       const std::int64_t chunk = std::max<std::int64_t>(1, 100 / sub) * sub;  // DEM steps between progress checks
       while (step < schedule_.end_step) {
         // Every event falls on a multiple of `sub`, so [step, next) is whole coupling steps.
-        const std::int64_t next = std::min({next_multiple(step, schedule_.series_every),
-                                            next_multiple(step, schedule_.snapshot_every),
-                                            next_multiple(step, schedule_.checkpoint_every), schedule_.end_step,
-                                            step + chunk});
+        const std::int64_t next =
+            std::min({next_multiple(step, schedule_.series_every), next_multiple(step, schedule_.snapshot_every),
+                      next_multiple(step, schedule_.checkpoint_every), schedule_.end_step, step + chunk});
         if (stages_.empty()) {
           const auto t0 = Clock::now();
           dem_.step(next - step);
@@ -495,7 +498,8 @@ class Simulation {
     if (mixing_.enabled) {
       const auto m = analysis::mixing(store_.position, store_.colour, mixing_.grid);
       const io::Series& series = out_.series();
-      const auto crossing = analysis::threshold_crossing(series.time(), series.values("mixing_entropy"), mixing_.threshold);
+      const auto crossing =
+          analysis::threshold_crossing(series.time(), series.values("mixing_entropy"), mixing_.threshold);
       auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
       s["mixing_entropy_final"] = m.entropy;
       s["lacey_index_final"] = opt(m.lacey);
@@ -511,12 +515,10 @@ class Simulation {
     }
     if (store_.shape.is_rod()) {
       const auto o = analysis::orientation(axes_by_id());
-      s["orientation"] = {{"mean_abs_cos_vertical", o.mean_abs_cos},
-                          {"vertical_order", o.vertical_order},
-                          {"nematic_order", o.nematic_order},
-                          {"director", {o.director.x, o.director.y, o.director.z}},
-                          {"angle_bin_width_deg", o.bin_width_deg},
-                          {"angle_histogram", o.angle_histogram}};
+      s["orientation"] = {
+          {"mean_abs_cos_vertical", o.mean_abs_cos}, {"vertical_order", o.vertical_order},
+          {"nematic_order", o.nematic_order},        {"director", {o.director.x, o.director.y, o.director.z}},
+          {"angle_bin_width_deg", o.bin_width_deg},  {"angle_histogram", o.angle_histogram}};
     }
     s["stage_wall_time_s"] = stages().to_json();
     const double session_wall = seconds_since(session_start_);
@@ -546,7 +548,8 @@ class Simulation {
   int threads_;
   bool terminal_;
   ParticleStore store_;
-  std::vector<std::unique_ptr<pipeline::CouplingStage>> stages_;  // made before the engine: they may add hydrodynamic arrays
+  std::vector<std::unique_ptr<pipeline::CouplingStage>>
+      stages_;  // made before the engine: they may add hydrodynamic arrays
   Schedule schedule_;
   std::vector<double> stage_time_;  // wall time of each coupling stage, this session
   dem::Parameters params_;
@@ -564,7 +567,8 @@ class Simulation {
 nlohmann::json case_for_folder(const Case& c) {
   nlohmann::json j = c.json();
   const std::string file = "/particles/initial/file";
-  if (c.has(file)) j[nlohmann::json::json_pointer(file)] = std::filesystem::absolute(c.path_of(file)).lexically_normal().string();
+  if (c.has(file))
+    j[nlohmann::json::json_pointer(file)] = std::filesystem::absolute(c.path_of(file)).lexically_normal().string();
   return j;
 }
 
@@ -604,9 +608,10 @@ void warn_outside_validity(const nlohmann::json& summary) {
     const auto evaluated = m.value("evaluated", std::uint64_t{0});
     char pct[32];
     std::snprintf(pct, sizeof pct, "%.1f", 100.0 * m.value("outside_fraction", 0.0));
-    spdlog::warn("closure validity: {} {}: {} % of {} evaluations outside its fitted range (summary.json "
-                 "/closure_validity/{})",
-                 family, m.value("model", std::string("?")), pct, evaluated, family);
+    spdlog::warn(
+        "closure validity: {} {}: {} % of {} evaluations outside its fitted range (summary.json "
+        "/closure_validity/{})",
+        family, m.value("model", std::string("?")), pct, evaluated, family);
   }
 }
 
@@ -660,7 +665,8 @@ RunResult run_case(const RunOptions& options) {
   sim.declare_series();
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
-  spdlog::info("finished: {} s simulated in {} s wall; results in {}", printf_g(result.summary["simulated_time_s"].get<double>()),
+  spdlog::info("finished: {} s simulated in {} s wall; results in {}",
+               printf_g(result.summary["simulated_time_s"].get<double>()),
                printf_g(result.summary["wall_time_s"].get<double>()), dir.string());
   warn_outside_validity(result.summary);
   return result;
@@ -711,11 +717,13 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
 
   RunLog run_log(dir / io::names::log);
   Checkpoint cp = read_checkpoint(dir / io::names::checkpoint);
-  spdlog::info("fluidbed run --resume {}: continuing from t = {} s (step {})", dir.string(), printf_g(cp.time), cp.step);
+  spdlog::info("fluidbed run --resume {}: continuing from t = {} s (step {})", dir.string(), printf_g(cp.time),
+               cp.step);
   if (recorded > 0 && threads != recorded)
-    spdlog::warn("resuming on {} threads, the run started on {}: results will not be bit-identical to an "
-                 "uninterrupted run",
-                 threads, recorded);
+    spdlog::warn(
+        "resuming on {} threads, the run started on {}: results will not be bit-identical to an "
+        "uninterrupted run",
+        threads, recorded);
   omp_set_num_threads(threads);
 
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
@@ -750,7 +758,8 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   sim.restore(cp);
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
-  spdlog::info("finished: {} s simulated; results in {}", printf_g(result.summary["simulated_time_s"].get<double>()), dir.string());
+  spdlog::info("finished: {} s simulated; results in {}", printf_g(result.summary["simulated_time_s"].get<double>()),
+               dir.string());
   warn_outside_validity(result.summary);
   return result;
 }

@@ -23,16 +23,17 @@ void check_matches(const ParticleBlock& block, const ParticleStore& s, const std
   const std::string hint = "; the case and the bed file disagree (delete " + file.string() +
                            " to regenerate it, or point /particles/initial/file elsewhere)";
   if (s.size() != block.count)
-    errors.add(where + ": " + file.string() + " holds " + std::to_string(s.size()) + " particles, /particles/count is " +
-               std::to_string(block.count) + hint);
+    errors.add(where + ": " + file.string() + " holds " + std::to_string(s.size()) +
+               " particles, /particles/count is " + std::to_string(block.count) + hint);
   if (s.shape.kind != block.shape.kind)
     errors.add(where + ": " + file.string() + " holds " + io::shape_name(s.shape.kind) + "s, /particles/shape is " +
                io::shape_name(block.shape.kind) + hint);
   else if (!same(s.shape.diameter, block.shape.diameter) || !same(s.shape.length, block.shape.length))
-    errors.add(where + ": " + file.string() + " holds " + s.shape.describe() + ", the case " + block.shape.describe() + hint);
+    errors.add(where + ": " + file.string() + " holds " + s.shape.describe() + ", the case " + block.shape.describe() +
+               hint);
   if (!same(s.density, block.density))
-    errors.add(where + ": " + file.string() + " has density " + std::to_string(s.density) + " kg/m^3, /particles/density is " +
-               std::to_string(block.density) + hint);
+    errors.add(where + ": " + file.string() + " has density " + std::to_string(s.density) +
+               " kg/m^3, /particles/density is " + std::to_string(block.density) + hint);
   errors.throw_if_any();
 }
 

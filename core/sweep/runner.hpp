@@ -60,8 +60,8 @@ struct RunnerOptions {
   std::filesystem::path out;         //!< the sweep's folder
   std::filesystem::path executable;  //!< the `fluidbed` the runs use (normally this process's)
   int jobs = 1;
-  int threads = 1;                   //!< per run
-  double status_interval_s = 60.0;   //!< progress lines of the running runs
+  int threads = 1;                  //!< per run
+  double status_interval_s = 60.0;  //!< progress lines of the running runs
 };
 
 //! What happened to one run in this invocation.

@@ -72,13 +72,15 @@ class Reader {
       else
         error("/description", "expected a string, got " + type_name(doc.at("description")));
     }
-    const std::vector<std::string> common = doc.contains("set") ? overrides(doc.at("set"), "/set") : std::vector<std::string>{};
+    const std::vector<std::string> common =
+        doc.contains("set") ? overrides(doc.at("set"), "/set") : std::vector<std::string>{};
     if (!doc.contains("groups")) {
       error("", "missing key 'groups' (a list of {\"cases\": {...}, \"sweep\": {...}} objects)");
     } else if (!doc.at("groups").is_array() || doc.at("groups").empty()) {
       error("/groups", "expected a non-empty array of groups, got " + type_name(doc.at("groups")));
     } else {
-      for (std::size_t g = 0; g < doc.at("groups").size(); ++g) group(doc.at("groups")[g], child("/groups", g), g, common, s);
+      for (std::size_t g = 0; g < doc.at("groups").size(); ++g)
+        group(doc.at("groups")[g], child("/groups", g), g, common, s);
     }
     if (doc.contains("figures")) figures(doc.at("figures"), s);
     errors_.throw_if_any();
@@ -86,7 +88,9 @@ class Reader {
   }
 
  private:
-  std::string where(const std::string& pointer) const { return file_.string() + ": " + (pointer.empty() ? "/" : pointer); }
+  std::string where(const std::string& pointer) const {
+    return file_.string() + ": " + (pointer.empty() ? "/" : pointer);
+  }
   void error(const std::string& pointer, const std::string& what) { errors_.add(where(pointer) + ": " + what); }
 
   // An object whose keys must be among `allowed`; false (with an error) if it is not an object.
@@ -98,7 +102,8 @@ class Reader {
     for (const auto& [key, value] : v.items()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       const std::string guess = closest_match(key, allowed);
-      error(child(pointer, key), "unknown key '" + key + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+      error(child(pointer, key), "unknown key '" + key + "'" +
+                                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                                      "; valid: " + join(allowed));
     }
     return true;
@@ -112,7 +117,8 @@ class Reader {
     return checked_name(v.get<std::string>(), pointer, "name");
   }
 
-  std::optional<std::string> checked_name(const std::string& name, const std::string& pointer, const std::string& what) {
+  std::optional<std::string> checked_name(const std::string& name, const std::string& pointer,
+                                          const std::string& what) {
     if (is_safe_name(name)) return name;
     const std::string safe = safe_name(name);
     error(pointer, what + " '" + name + "' is not folder-safe; use letters, digits, '.', '_' and '-'" +
@@ -211,8 +217,8 @@ class Reader {
         // One name, one case: a name used again in another group must mean the same thing.
         if (auto it = known_cases_.find(name); it != known_cases_.end()) {
           if (it->second.file != c.file || it->second.overrides != c.overrides)
-            error(at, "case name '" + name + "' is already used for another case (" + it->second.where +
-                          ": " + it->second.file.string() + "); give this one another name");
+            error(at, "case name '" + name + "' is already used for another case (" + it->second.where + ": " +
+                          it->second.file.string() + "); give this one another name");
         } else {
           known_cases_.emplace(name, c);
           s.case_names.push_back(name);
@@ -339,7 +345,8 @@ class Reader {
       const std::string kind = spec.at("kind").get<std::string>();
       if (!extra.count(kind)) {
         const std::string guess = closest_match(kind, figure_kinds());
-        error(child(at, "kind"), "'" + kind + "' is not a figure kind" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+        error(child(at, "kind"), "'" + kind + "' is not a figure kind" +
+                                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                                      "; valid: " + join(figure_kinds()));
         continue;
       }
@@ -373,7 +380,8 @@ class Reader {
     }
   }
 
-  void names_in(const ojson& v, const std::string& pointer, const std::vector<std::string>& valid, const std::string& what) {
+  void names_in(const ojson& v, const std::string& pointer, const std::vector<std::string>& valid,
+                const std::string& what) {
     if (!v.is_array() || v.empty()) {
       error(pointer, "expected a non-empty array of " + what + " names, got " + type_name(v));
       return;
@@ -386,7 +394,8 @@ class Reader {
       const std::string name = v[i].get<std::string>();
       if (std::find(valid.begin(), valid.end(), name) != valid.end()) continue;
       const std::string guess = closest_match(name, valid);
-      error(child(pointer, i), "unknown " + what + " '" + name + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+      error(child(pointer, i), "unknown " + what + " '" + name + "'" +
+                                   (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                                    "; valid: " + join(valid));
     }
   }
@@ -427,7 +436,8 @@ std::string safe_name(const std::string& text) {
   std::string out;
   bool pending = false;
   for (char c : text) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
     if (!ok) {
       pending = !out.empty();
       continue;
@@ -448,7 +458,8 @@ Sweep load_sweep(const std::filesystem::path& file) {
   const std::string text = read_text_file(file);
   (void)parse_json_text(text, file.string());  // syntax errors with line and column, duplicate keys
   const ojson doc = ojson::parse(text);        // the same document, keys in file order
-  if (!doc.is_object()) throw InputError(file.string() + ": expected a JSON object with 'groups', got " + type_name(doc));
+  if (!doc.is_object())
+    throw InputError(file.string() + ": expected a JSON object with 'groups', got " + type_name(doc));
   return Reader(file).read(doc);
 }
 

@@ -26,21 +26,21 @@ namespace fluidbed::sweep {
 
 //! One run of a sweep: `fluidbed run <case_file> --set <overrides>...` into runs/<name>.
 struct PlannedRun {
-  std::string name;                   //!< unique in the sweep, folder-safe ([A-Za-z0-9._-])
-  std::string case_name;              //!< the case (model variant) it belongs to, e.g. "ar1"
-  std::size_t group = 0;              //!< index into "groups"
-  std::filesystem::path case_file;    //!< absolute, lexically normal
-  std::vector<std::string> overrides; //!< "/json/pointer=<JSON value>", in the order they apply
-  std::string where;                  //!< "<sweep file>: /groups/0", for messages
+  std::string name;                    //!< unique in the sweep, folder-safe ([A-Za-z0-9._-])
+  std::string case_name;               //!< the case (model variant) it belongs to, e.g. "ar1"
+  std::size_t group = 0;               //!< index into "groups"
+  std::filesystem::path case_file;     //!< absolute, lexically normal
+  std::vector<std::string> overrides;  //!< "/json/pointer=<JSON value>", in the order they apply
+  std::string where;                   //!< "<sweep file>: /groups/0", for messages
 };
 
 //! A loaded and validated sweep file.
 struct Sweep {
   std::filesystem::path file;
-  std::string name;                   //!< "name" or the file's stem
+  std::string name;  //!< "name" or the file's stem
   std::string description;
-  std::vector<std::string> case_names;  //!< in order of first appearance
-  std::vector<PlannedRun> runs;         //!< in file order; identical duplicates appear once
+  std::vector<std::string> case_names;                //!< in order of first appearance
+  std::vector<PlannedRun> runs;                       //!< in file order; identical duplicates appear once
   nlohmann::json figures = nlohmann::json::object();  //!< name -> validated specification
 };
 

@@ -64,7 +64,9 @@ std::pair<std::optional<double>, std::optional<double>> bed_heights(const fs::pa
   }
 }
 
-std::string fmt(const ojson& v, const char* format) { return v.is_number() ? printf_text(format, v.get<double>()) : "—"; }
+std::string fmt(const ojson& v, const char* format) {
+  return v.is_number() ? printf_text(format, v.get<double>()) : "—";
+}
 
 std::string duration(const ojson& v) { return v.is_number() ? duration_text(v.get<double>()) : "—"; }
 
@@ -137,7 +139,8 @@ ojson table_rows(const Sweep& sweep, const fs::path& out, const std::vector<RunO
     else if (folder_status == "running")
       status = "stopped";
     std::string error = outcome.error;
-    if (error.empty() && status == "failed" && summary.is_object() && summary.contains("error") && summary.at("error").is_string())
+    if (error.empty() && status == "failed" && summary.is_object() && summary.contains("error") &&
+        summary.at("error").is_string())
       error = summary.at("error").get<std::string>();
 
     ojson row;
@@ -165,13 +168,15 @@ ojson table_rows(const Sweep& sweep, const fs::path& out, const std::vector<RunO
     std::optional<double> weight;
     const auto mass = number(at_or_null(summary, "/total_particle_mass_kg"));
     const ojson g = at_or_null(case_json, "/gravity"), L = at_or_null(case_json, "/domain/size");
-    if (mass && g.is_array() && g.size() == 3 && L.is_array() && L.size() == 3 && L[0].is_number() && L[1].is_number()) {
+    if (mass && g.is_array() && g.size() == 3 && L.is_array() && L.size() == 3 && L[0].is_number() &&
+        L[1].is_number()) {
       const double gx = g[0].get<double>(), gy = g[1].get<double>(), gz = g[2].get<double>();
       weight = *mass * std::sqrt(gx * gx + gy * gy + gz * gz) / (L[0].get<double>() * L[1].get<double>());
     }
     row["bed_weight_pa"] = optional(weight);
     const auto dp = number(row["mean_pressure_drop_pa"]);
-    row["pressure_drop_ratio"] = optional(dp && weight && *weight > 0 ? std::optional<double>(*dp / *weight) : std::nullopt);
+    row["pressure_drop_ratio"] =
+        optional(dp && weight && *weight > 0 ? std::optional<double>(*dp / *weight) : std::nullopt);
     const auto [h0, h_mean] = bed_heights(dir);
     row["bed_height_initial_m"] = optional(h0);
     row["bed_height_mean_m"] = optional(h_mean);
@@ -212,7 +217,8 @@ std::string table_markdown(const Sweep& sweep, const fs::path& out, const ojson&
   if (!sweep.description.empty()) md += sweep.description + "\n\n";
   md += "Sweep file `" + sweep.file.string() + "`, folder `" + out.string() + "`; written by `fluidbed compare` on " +
         utc_now() + ". Columns: docs/study.md.\n\n";
-  md += "| case | run | U/U_mf | t95 [s] | stays above | S final | Δp [Pa] | M g/A [Pa] | H/H0 | wall time | status |\n";
+  md +=
+      "| case | run | U/U_mf | t95 [s] | stays above | S final | Δp [Pa] | M g/A [Pa] | H/H0 | wall time | status |\n";
   md += "|---|---|---:|---:|---|---:|---:|---:|---:|---:|---|\n";
   std::vector<const ojson*> problems;
   for (const auto& row : rows) {
@@ -235,16 +241,18 @@ std::string table_markdown(const Sweep& sweep, const fs::path& out, const ojson&
     if ((status.rfind("failed", 0) == 0) && row["exit_code"].is_number())
       status += " (exit " + row["exit_code"].dump() + ")";
     md += "| " + cell(row["case"].get<std::string>()) + " | " + cell(row["run"].get<std::string>()) + " | " +
-          fmt(row["u_over_umf"], "%.4g") + " | " + t95 + " | " + stays + " | " + fmt(row["mixing_entropy_final"], "%.4f") +
-          " | " + fmt(row["mean_pressure_drop_pa"], "%.0f") + " | " + fmt(row["bed_weight_pa"], "%.0f") + " | " +
-          fmt(row["bed_expansion"], "%.3g") + " | " + duration(row["wall_time_s"]) + " | " + cell(status) + " |\n";
+          fmt(row["u_over_umf"], "%.4g") + " | " + t95 + " | " + stays + " | " +
+          fmt(row["mixing_entropy_final"], "%.4f") + " | " + fmt(row["mean_pressure_drop_pa"], "%.0f") + " | " +
+          fmt(row["bed_weight_pa"], "%.0f") + " | " + fmt(row["bed_expansion"], "%.3g") + " | " +
+          duration(row["wall_time_s"]) + " | " + cell(status) + " |\n";
   }
   if (!problems.empty()) {
     md += "\n## Runs that did not finish\n\n";
     for (const ojson* row : problems) {
       md += "- `" + (*row)["run"].get<std::string>() + "` (" + (*row)["status"].get<std::string>();
       if ((*row)["exit_code"].is_number()) md += ", exit " + (*row)["exit_code"].dump();
-      md += "): " + cell((*row)["error"].is_string() ? (*row)["error"].get<std::string>() : std::string("no error recorded")) +
+      md += "): " +
+            cell((*row)["error"].is_string() ? (*row)["error"].get<std::string>() : std::string("no error recorded")) +
             " — log `" + (*row)["log"].get<std::string>() + "`\n";
     }
   }

@@ -37,13 +37,16 @@ const fluidbed_param_desc kHoelzerSommerfeldParams[] = {
 };
 
 const fluidbed_model_desc kHoelzerSommerfeld = sdk::describe<HoelzerSommerfeld>({
-    "drag", "hoelzer_sommerfeld", "1.0.0",
+    "drag",
+    "hoelzer_sommerfeld",
+    "1.0.0",
     "Hölzer-Sommerfeld C_D with sphericity, lengthwise and crosswise sphericity; beta_isolated = 1/2 C_D rho_f "
     "(pi/4) d_v^2 |w|, times the voidage factor",
     "A. Hölzer, M. Sommerfeld, Powder Technol. 184 (2008) 361-365; Mema & Padding, Chem. Eng. Sci. X 8 (2020) "
     "100079, Eqs. 9-14",
     "any sphere or spherocylinder, Stokes to Newton regime (no fitted range given)",
-    kHoelzerSommerfeldParams, std::size(kHoelzerSommerfeldParams),
+    kHoelzerSommerfeldParams,
+    std::size(kHoelzerSommerfeldParams),
     FLUIDBED_NEEDS_AXIS | FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_VOIDAGE_MODEL,
 });
 
@@ -69,13 +72,16 @@ const fluidbed_param_desc kSanjeeviSpParams[] = {
 };
 
 const fluidbed_model_desc kSanjeeviSp = sdk::describe<SanjeeviPaddingSp>({
-    "drag", "sanjeevi_padding_sp", "1.0.0",
+    "drag",
+    "sanjeevi_padding_sp",
+    "1.0.0",
     "isolated AR-4 spherocylinder drag C_d,isol(0/90 deg) with sin^2 interpolation; beta_isolated = 1/2 C_D rho_f "
     "(pi/4) d_v^2 |w|, times the voidage factor",
     "S.K.P. Sanjeevi, J.A.M. Kuipers, J.T. Padding, Int. J. Multiphase Flow 106 (2018) 325-337 (Eq. 19, Table 2 "
     "of Mema & Padding 2020)",
     "0.1 <= Re <= 2000, AR-4 spherocylinder",
-    kSanjeeviSpParams, std::size(kSanjeeviSpParams),
+    kSanjeeviSpParams,
+    std::size(kSanjeeviSpParams),
     FLUIDBED_NEEDS_AXIS | FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_VOIDAGE_MODEL,
 });
 
@@ -100,12 +106,15 @@ const fluidbed_param_desc kSanjeeviMpParams[] = {
 };
 
 const fluidbed_model_desc kSanjeeviMp = sdk::describe<SanjeeviPaddingMp>({
-    "drag", "sanjeevi_padding_mp", "1.0.0",
+    "drag",
+    "sanjeevi_padding_mp",
+    "1.0.0",
     "multi-particle AR-4 drag Fbar_D(Re, eps_s) with sin^2 orientation interpolation; beta = 3 pi mu_f d_v "
     "Fbar_D,phi s",
     "S.K.P. Sanjeevi, J.T. Padding, AIChE J. 66(6) (2020) e16951; Mema & Padding 2020, Eqs. 15-21, Table 2",
     "0.1 <= Re <= 1000, 0.1 <= eps_s <= 0.5, AR-4 spherocylinder",
-    kSanjeeviMpParams, std::size(kSanjeeviMpParams),
+    kSanjeeviMpParams,
+    std::size(kSanjeeviMpParams),
     FLUIDBED_NEEDS_AXIS | FLUIDBED_NEEDS_FLUID_FRACTION,
 });
 
@@ -126,12 +135,15 @@ const fluidbed_param_desc kGidaspowParams[] = {
 };
 
 const fluidbed_model_desc kGidaspow = sdk::describe<Gidaspow>({
-    "drag", "gidaspow", "1.0.0",
+    "drag",
+    "gidaspow",
+    "1.0.0",
     "Gidaspow (Ergun below eps_f = 0.8, Wen-Yu above); beta = beta_cell V_p / eps_s, the Ergun fixed-bed pressure "
     "drop with the model-A pressure force",
     "D. Gidaspow, Multiphase Flow and Fluidization, Academic Press (1994); Ergun (1952); Wen & Yu (1966)",
     "spheres (other shapes use d_v and are counted as outside validity)",
-    kGidaspowParams, std::size(kGidaspowParams),
+    kGidaspowParams,
+    std::size(kGidaspowParams),
     FLUIDBED_NEEDS_FLUID_FRACTION,
 });
 

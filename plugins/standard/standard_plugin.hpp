@@ -135,7 +135,8 @@ inline bool read_table2(const nlohmann::json& params, bool multi, cl::SanjeeviDr
     for (const auto& [key, v] : values.items()) {
       static const char* const isolated_keys[] = {"a1", "a2", "a3", "a4", "a5"};
       static const char* const multi_keys[] = {"a", "b", "c", "d", "e", "f", "g"};
-      const bool is_isolated = std::find(std::begin(isolated_keys), std::end(isolated_keys), key) != std::end(isolated_keys);
+      const bool is_isolated =
+          std::find(std::begin(isolated_keys), std::end(isolated_keys), key) != std::end(isolated_keys);
       const bool is_multi = std::find(std::begin(multi_keys), std::end(multi_keys), key) != std::end(multi_keys);
       if (!is_isolated && !(multi && is_multi))
         fail(where + ": unknown key '" + key + "'; valid: " +
@@ -156,8 +157,7 @@ inline bool read_table3(const nlohmann::json& params, char prefix, cl::ZastawnyC
   for (const auto& [key, v] : c.items()) {
     bool known = false;
     for (int i = 1; i <= 10; ++i) known = known || key == std::string(1, prefix) + std::to_string(i);
-    if (!known)
-      fail("params/coefficients: unknown key '" + key + "'; valid: " + prefix + "1 .. " + prefix + "10");
+    if (!known) fail("params/coefficients: unknown key '" + key + "'; valid: " + prefix + "1 .. " + prefix + "10");
     (void)v;
   }
   for (int i = 0; i < 10; ++i) {
@@ -192,7 +192,8 @@ inline std::string describe(const fluidbed_shape& s) {
   if (s.kind == FLUIDBED_SHAPE_SPHERE)
     std::snprintf(buffer, sizeof buffer, "sphere d=%g m", s.diameter);
   else
-    std::snprintf(buffer, sizeof buffer, "spherocylinder d=%g m L=%g m (L/D=%g)", s.diameter, s.length, s.length / s.diameter);
+    std::snprintf(buffer, sizeof buffer, "spherocylinder d=%g m L=%g m (L/D=%g)", s.diameter, s.length,
+                  s.length / s.diameter);
   return buffer;
 }
 
@@ -200,11 +201,12 @@ inline std::string describe(const fluidbed_shape& s) {
 inline cl::ParticleShape particle_shape(const fluidbed_shape& s) {
   if (s.kind != FLUIDBED_SHAPE_SPHERE && s.kind != FLUIDBED_SHAPE_SPHEROCYLINDER)
     fail("shape: unknown kind " + std::to_string(s.kind) + "; valid: sphere (0), spherocylinder (1)");
-  if (!(std::isfinite(s.diameter) && s.diameter > 0)) fail("shape: diameter must be positive and finite, got " + printf_17g(s.diameter));
+  if (!(std::isfinite(s.diameter) && s.diameter > 0))
+    fail("shape: diameter must be positive and finite, got " + printf_17g(s.diameter));
   if (s.kind == FLUIDBED_SHAPE_SPHERE) return cl::ParticleShape::make_sphere(s.diameter);
   if (!(std::isfinite(s.length) && s.length >= s.diameter))
-    fail("shape: a spherocylinder's total length must be finite and at least its diameter, got L=" + printf_17g(s.length) +
-         " m for d=" + printf_17g(s.diameter) + " m");
+    fail("shape: a spherocylinder's total length must be finite and at least its diameter, got L=" +
+         printf_17g(s.length) + " m for d=" + printf_17g(s.diameter) + " m");
   return cl::ParticleShape::make_spherocylinder(s.diameter, s.length);
 }
 
@@ -242,7 +244,7 @@ inline std::string vector_text(const double* v) {
 }
 
 [[noreturn]] __attribute__((noinline, cold)) inline void bad_particle(const fluidbed_batch& b, const InputUse& use,
-                                                                       std::size_t i) {
+                                                                      std::size_t i) {
   const double* w = sdk::at(b.slip, b.slip_stride, i);
   if (!(std::isfinite(w[0]) && std::isfinite(w[1]) && std::isfinite(w[2])))
     fail("particle " + std::to_string(i) + ": slip = " + vector_text(w) + " is not finite");
@@ -251,7 +253,8 @@ inline std::string vector_text(const double* v) {
     if (!(std::isfinite(u[0]) && std::isfinite(u[1]) && std::isfinite(u[2])))
       fail("particle " + std::to_string(i) + ": axis = " + vector_text(u) + " is not finite");
     if (u[0] == 0 && u[1] == 0 && u[2] == 0)
-      fail("particle " + std::to_string(i) + ": axis = " + vector_text(u) + " has zero length; the axis must be a unit vector");
+      fail("particle " + std::to_string(i) + ": axis = " + vector_text(u) +
+           " has zero length; the axis must be a unit vector");
   }
   if (use.fluid_fraction) {
     const double e = *sdk::at(b.fluid_fraction, b.fluid_fraction_stride, i);
@@ -302,7 +305,8 @@ inline void interleave(const cl::Vec3T<Block>& v, double* p) {
 }
 
 //! The general strides.
-inline void gather_block(const fluidbed_batch& b, const InputUse& use, std::size_t start, int lanes, cl::ParticleState<Block>& s) {
+inline void gather_block(const fluidbed_batch& b, const InputUse& use, std::size_t start, int lanes,
+                         cl::ParticleState<Block>& s) {
   double v[7][kWidth];
   for (int j = 0; j < kWidth; ++j) {
     const std::size_t i = start + static_cast<std::size_t>(std::min(j, lanes - 1));
@@ -321,7 +325,8 @@ inline void gather_block(const fluidbed_batch& b, const InputUse& use, std::size
 }
 
 //! Finite inputs, a non-zero axis and eps_f in (0, 1], by vector compares.
-inline void check_block(const fluidbed_batch& b, const InputUse& use, std::size_t start, int lanes, const cl::ParticleState<Block>& s) {
+inline void check_block(const fluidbed_batch& b, const InputUse& use, std::size_t start, int lanes,
+                        const cl::ParticleState<Block>& s) {
   Mask ok = finite(s.slip.x) && finite(s.slip.y) && finite(s.slip.z) && finite(s.axis.x) && finite(s.axis.y) &&
             finite(s.axis.z) && (s.fluid_fraction > 0.0) && (s.fluid_fraction <= 1.0);
   ok = ok && ((s.axis.x != 0.0) || (s.axis.y != 0.0) || (s.axis.z != 0.0));
@@ -334,21 +339,26 @@ inline void check_block(const fluidbed_batch& b, const InputUse& use, std::size_
 //! Gathers particles start .. start + lanes - 1 into a block (the unused lanes repeat the last
 //! particle) and checks them with vector compares; a bad block is searched particle by particle for
 //! the message.
-inline void load_block(const fluidbed_batch& b, const InputUse& use, std::size_t start, int lanes, cl::ParticleState<Block>& s) {
+inline void load_block(const fluidbed_batch& b, const InputUse& use, std::size_t start, int lanes,
+                       cl::ParticleState<Block>& s) {
   const bool interleaved = lanes == kWidth && b.slip_stride == 3 && (!use.axis || b.axis_stride == 3) &&
                            (!use.fluid_fraction || b.fluid_fraction_stride == 1);
   if (interleaved) {
     s.slip = deinterleave(b.slip + 3 * start);
-    s.axis = use.axis ? deinterleave(b.axis + 3 * start) : cl::Vec3T<Block>{M::splat(1.0), M::splat(0.0), M::splat(0.0)};
-    if (use.fluid_fraction) std::memcpy(&s.fluid_fraction, b.fluid_fraction + start, sizeof(Block));
-    else s.fluid_fraction = M::splat(1.0);
+    s.axis =
+        use.axis ? deinterleave(b.axis + 3 * start) : cl::Vec3T<Block>{M::splat(1.0), M::splat(0.0), M::splat(0.0)};
+    if (use.fluid_fraction)
+      std::memcpy(&s.fluid_fraction, b.fluid_fraction + start, sizeof(Block));
+    else
+      s.fluid_fraction = M::splat(1.0);
   } else {
     gather_block(b, use, start, lanes, s);
   }
   check_block(b, use, start, lanes, s);
 }
 
-inline void check_batch(const fluidbed_batch& b, const fluidbed_result& r, const InputUse& use, const char* output_name) {
+inline void check_batch(const fluidbed_batch& b, const fluidbed_result& r, const InputUse& use,
+                        const char* output_name) {
   if (b.count == 0) return;
   if (!b.slip) fail("batch: slip is NULL");
   if (use.axis && !b.axis) fail("batch: axis is NULL, but this model needs the particle axis (FLUIDBED_NEEDS_AXIS)");
@@ -357,8 +367,8 @@ inline void check_batch(const fluidbed_batch& b, const fluidbed_result& r, const
   if (!r.value) fail(std::string("result: value (") + output_name + ") is NULL");
 }
 
-[[noreturn]] __attribute__((noinline, cold)) inline void bad_output(const fluidbed_batch& b, std::size_t i, const char* what,
-                                                                     double value) {
+[[noreturn]] __attribute__((noinline, cold)) inline void bad_output(const fluidbed_batch& b, std::size_t i,
+                                                                    const char* what, double value) {
   fail("particle " + std::to_string(i) + ": " + what + " = " + printf_17g(value) +
        " is not finite (the inputs overflow the formula)" +
        (b.slip ? ": slip = " + vector_text(sdk::at(b.slip, b.slip_stride, i)) : std::string()));
@@ -371,7 +381,8 @@ inline void count_outside(const Mask& outside, int lanes, fluidbed_result& r) {
 
 //! Runs `kernel` over the batch in blocks. Drag: writes beta (and Re when asked).
 template <class Kernel>
-__attribute__((flatten)) void evaluate_drag(const Kernel& kernel, const InputUse& use, const fluidbed_batch& b, fluidbed_result& r) {
+__attribute__((flatten)) void evaluate_drag(const Kernel& kernel, const InputUse& use, const fluidbed_batch& b,
+                                            fluidbed_result& r) {
   if (b.count == 0) return;
   check_batch(b, r, use, "beta");
   const cl::FluidProperties fluid = fluid_of(b);
@@ -383,8 +394,10 @@ __attribute__((flatten)) void evaluate_drag(const Kernel& kernel, const InputUse
     if (!all_lanes(finite(out.beta)))
       for (int j = 0; j < lanes; ++j)
         if (!std::isfinite(out.beta[j])) bad_output(b, start + j, "beta", out.beta[j]);
-    if (lanes == kWidth && r.value_stride == 1) std::memcpy(r.value + start, &out.beta, sizeof(Block));
-    else for (int j = 0; j < lanes; ++j) *sdk::at(r.value, r.value_stride, start + j) = out.beta[j];
+    if (lanes == kWidth && r.value_stride == 1)
+      std::memcpy(r.value + start, &out.beta, sizeof(Block));
+    else
+      for (int j = 0; j < lanes; ++j) *sdk::at(r.value, r.value_stride, start + j) = out.beta[j];
     if (r.reynolds)
       for (int j = 0; j < lanes; ++j) *sdk::at(r.reynolds, r.reynolds_stride, start + j) = out.reynolds[j];
     count_outside(out.outside_validity, lanes, r);
@@ -393,7 +406,8 @@ __attribute__((flatten)) void evaluate_drag(const Kernel& kernel, const InputUse
 
 //! Lift and torque: writes the 3-vector.
 template <class Kernel>
-__attribute__((flatten)) void evaluate_vector(const Kernel& kernel, const InputUse& use, const char* name, const fluidbed_batch& b, fluidbed_result& r) {
+__attribute__((flatten)) void evaluate_vector(const Kernel& kernel, const InputUse& use, const char* name,
+                                              const fluidbed_batch& b, fluidbed_result& r) {
   if (b.count == 0) return;
   check_batch(b, r, use, name);
   const cl::FluidProperties fluid = fluid_of(b);
@@ -424,8 +438,10 @@ __attribute__((flatten)) void evaluate_vector(const Kernel& kernel, const InputU
 template <class Kernel>
 __attribute__((flatten)) void evaluate_voidage(const Kernel& kernel, const fluidbed_batch& b, fluidbed_result& r) {
   if (b.count == 0) return;
-  if (!b.reynolds) fail("batch: reynolds is NULL, but a voidage model needs the drag model's Re (FLUIDBED_NEEDS_REYNOLDS)");
-  if (!b.fluid_fraction) fail("batch: fluid_fraction is NULL, but a voidage model needs it (FLUIDBED_NEEDS_FLUID_FRACTION)");
+  if (!b.reynolds)
+    fail("batch: reynolds is NULL, but a voidage model needs the drag model's Re (FLUIDBED_NEEDS_REYNOLDS)");
+  if (!b.fluid_fraction)
+    fail("batch: fluid_fraction is NULL, but a voidage model needs it (FLUIDBED_NEEDS_FLUID_FRACTION)");
   if (!r.value) fail("result: value (factor) is NULL");
   for (std::size_t start = 0; start < b.count; start += kWidth) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kWidth, b.count - start));
@@ -457,8 +473,10 @@ __attribute__((flatten)) void evaluate_voidage(const Kernel& kernel, const fluid
     if (!all_lanes(finite(out.factor)))
       for (int j = 0; j < lanes; ++j)
         if (!std::isfinite(out.factor[j])) bad_output(b, start + j, "factor", out.factor[j]);
-    if (lanes == kWidth && r.value_stride == 1) std::memcpy(r.value + start, &out.factor, sizeof(Block));
-    else for (int j = 0; j < lanes; ++j) *sdk::at(r.value, r.value_stride, start + j) = out.factor[j];
+    if (lanes == kWidth && r.value_stride == 1)
+      std::memcpy(r.value + start, &out.factor, sizeof(Block));
+    else
+      for (int j = 0; j < lanes; ++j) *sdk::at(r.value, r.value_stride, start + j) = out.factor[j];
     count_outside(out.outside_validity, lanes, r);
   }
 }
@@ -467,18 +485,33 @@ __attribute__((flatten)) void evaluate_voidage(const Kernel& kernel, const fluid
 // Parameter schema entries shared by several models (static storage, as the ABI requires).
 
 inline constexpr fluidbed_param_desc reynolds_desc(const char* default_json) {
-  return {"reynolds", "string", default_json, "", -HUGE_VAL, HUGE_VAL, "superficial|interstitial",
+  return {"reynolds",
+          "string",
+          default_json,
+          "",
+          -HUGE_VAL,
+          HUGE_VAL,
+          "superficial|interstitial",
           "Reynolds-number basis: Re = rho_f d_v s |w| / mu_f with s = eps_f (superficial) or 1 (interstitial); "
           "docs/closures.md §9"};
 }
 
 inline constexpr fluidbed_param_desc allow_any_shape_desc() {
-  return {"allow_any_shape", "boolean", "false", "", -HUGE_VAL, HUGE_VAL, nullptr,
-          "let this AR-4 fit run on another shape (its particles are then counted as outside validity)"};
+  return {
+      "allow_any_shape", "boolean",
+      "false",           "",
+      -HUGE_VAL,         HUGE_VAL,
+      nullptr,           "let this AR-4 fit run on another shape (its particles are then counted as outside validity)"};
 }
 
 inline constexpr fluidbed_param_desc voidage_desc() {
-  return {"voidage", "string", "\"di_felice\"", "", -HUGE_VAL, HUGE_VAL, nullptr,
+  return {"voidage",
+          "string",
+          "\"di_felice\"",
+          "",
+          -HUGE_VAL,
+          HUGE_VAL,
+          nullptr,
           "voidage model whose factor the host multiplies beta by: di_felice (eps_f^(2-chi)), none (1), or any "
           "registered voidage model; docs/closures.md §2, §9"};
 }

@@ -12,7 +12,8 @@ namespace {
 
 class DiFelice {
  public:
-  DiFelice(const nlohmann::json& params, const fluidbed_shape& shape) : kernel_(make_di_felice_voidage(params, shape)) {}
+  DiFelice(const nlohmann::json& params, const fluidbed_shape& shape)
+      : kernel_(make_di_felice_voidage(params, shape)) {}
   void evaluate(const fluidbed_batch& b, fluidbed_result& r) const { evaluate_voidage(kernel_, b, r); }
 
  private:
@@ -20,11 +21,14 @@ class DiFelice {
 };
 
 const fluidbed_model_desc kDiFelice = sdk::describe<DiFelice>({
-    "voidage", "di_felice", "1.0.0",
+    "voidage",
+    "di_felice",
+    "1.0.0",
     "Di Felice voidage factor f = eps_f^(2 - chi), chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2)",
     "R. Di Felice, Int. J. Multiphase Flow 20 (1994) 153-159; Mema & Padding 2020, Eqs. 9-10",
     "1e-2 <= Re <= 1e4 (Di Felice's data)",
-    nullptr, 0,
+    nullptr,
+    0,
     FLUIDBED_NEEDS_REYNOLDS | FLUIDBED_NEEDS_FLUID_FRACTION,
 });
 
@@ -42,11 +46,14 @@ class NoVoidage {
 };
 
 const fluidbed_model_desc kNoVoidage = sdk::describe<NoVoidage>({
-    "voidage", "none", "1.0.0",
+    "voidage",
+    "none",
+    "1.0.0",
     "no voidage correction: f = 1 (the isolated-particle drag as it is)",
     "docs/closures.md §9",
     "any",
-    nullptr, 0,
+    nullptr,
+    0,
     0,
 });
 

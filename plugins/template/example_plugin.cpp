@@ -68,12 +68,12 @@ const fluidbed_param_desc kParams[] = {
 };
 
 const fluidbed_model_desc kExampleStokes = fluidbed::sdk::describe<ExampleStokes>({
-    "drag",                                                   // family: drag, lift, torque or voidage
-    "example_stokes",                                         // name, snake_case, unique in its family
-    "1.0.0",                                                  // the model's own version
-    "Stokes drag beta = 3 pi mu_f d_v (template plugin)",     // one-line summary
-    "G. G. Stokes, Trans. Camb. Phil. Soc. 9 (1851) 8-106",   // citation
-    "Re < 1",                                                 // validity
+    "drag",                                                  // family: drag, lift, torque or voidage
+    "example_stokes",                                        // name, snake_case, unique in its family
+    "1.0.0",                                                 // the model's own version
+    "Stokes drag beta = 3 pi mu_f d_v (template plugin)",    // one-line summary
+    "G. G. Stokes, Trans. Camb. Phil. Soc. 9 (1851) 8-106",  // citation
+    "Re < 1",                                                // validity
     kParams, sizeof(kParams) / sizeof(kParams[0]),
     FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_VOIDAGE_MODEL,  // what the batch must carry
 });

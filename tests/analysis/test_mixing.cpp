@@ -147,9 +147,10 @@ TEST_CASE("mixing: binomial expectation of the cell entropy against its asymptot
   // E[d^2] = 1/(4n), E[d^4] = 3/(16 n^2) - 1/(8 n^3).
   for (std::int64_t n : {130, 200, 1000}) {
     const double nd = static_cast<double>(n);
-    CHECK(expected_cell_entropy(n) == Approx(1.0 - 1.0 / (2.0 * nd * std::numbers::ln2) - 1.0 / (4.0 * nd * nd * std::numbers::ln2))
-                                          .epsilon(0)
-                                          .margin(1.0 / (nd * nd * nd)));
+    CHECK(expected_cell_entropy(n) ==
+          Approx(1.0 - 1.0 / (2.0 * nd * std::numbers::ln2) - 1.0 / (4.0 * nd * nd * std::numbers::ln2))
+              .epsilon(0)
+              .margin(1.0 / (nd * nd * nd)));
   }
   CHECK(expected_cell_entropy(1) == 0.0);
   CHECK(expected_cell_entropy(2) == Approx(0.5).epsilon(1e-15));  // half the pairs are mixed, S = ln 2
@@ -210,7 +211,8 @@ TEST_CASE("mixing: a random 50/50 mixture reaches the finite-sample ceiling, not
   CHECK(r.entropy < 1.0);
   // Lacey index of a random mixture: 1 within its scatter (s^2 / sr^2 ~ chi^2 / dof with 250 dof).
   REQUIRE(r.lacey.has_value());
-  CHECK(*r.lacey == Approx(1.0).epsilon(0).margin(4.0 * std::sqrt(2.0 / 250.0) * 250.0 / 32500 / (1.0 - 250.0 / 32500)));
+  CHECK(*r.lacey ==
+        Approx(1.0).epsilon(0).margin(4.0 * std::sqrt(2.0 / 250.0) * 250.0 / 32500 / (1.0 - 250.0 / 32500)));
 }
 
 TEST_CASE("t95: first crossing, last up-crossing and whether the series stays above") {

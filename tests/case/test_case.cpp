@@ -74,10 +74,12 @@ TEST_CASE("malformed JSON names the file, line and column") {
                         "'1},<U+000A>  p'; expected string literal");
   // A file cut short: the position of its last character.
   const std::string g = dir.write("cut.json", "{\"time\": {\"end\": 1}");
-  CHECK(errors_of(g) == std::vector<std::string>{
-                            g + ": line 1, column 20: syntax error while parsing object - unexpected end of input; expected '}'"});
+  CHECK(errors_of(g) ==
+        std::vector<std::string>{
+            g + ": line 1, column 20: syntax error while parsing object - unexpected end of input; expected '}'"});
   const std::string h = dir.write("tab.json", "{\n\t\"a\": [1, 2,,]\n}");
-  CHECK_THAT(errors_of(h).at(0), Catch::StartsWith(h + ": line 2, column 13: syntax error while parsing value - unexpected ','"));
+  CHECK_THAT(errors_of(h).at(0),
+             Catch::StartsWith(h + ": line 2, column 13: syntax error while parsing value - unexpected ','"));
 }
 
 TEST_CASE("the computed line and column agree with the parser's own position") {
@@ -185,7 +187,7 @@ TEST_CASE("defaults are filled from the schema, including defaults that are othe
   CHECK(c.number("/contact/tangential_stiffness_ratio") == Approx(2.0 / 7.0).epsilon(1e-15));
   CHECK(c.string("/contact/rolling_model") == "epsd2");
   CHECK(c.number("/contact/wall/friction") == 0.46);  // = /contact/friction
-  CHECK(c.number("/particles/length") == 0.005);       // = /particles/diameter
+  CHECK(c.number("/particles/length") == 0.005);      // = /particles/diameter
   CHECK(c.number("/particles/initial/generate/settle_friction") == 0.46);
   CHECK(c.json().at("/fluid/cells"_json_pointer) == json::array({10, 10, 70}));
   CHECK(c.number("/fluid/void_fraction/minimum") == 0.3);
@@ -219,7 +221,8 @@ TEST_CASE("every error at once: unknown keys with did-you-mean, wrong types, ran
   const std::string f = dir.write("e.json", m.dump());
   const auto lines = errors_of(f);
   const std::vector<std::string> expected = {
-      f + ": /colour: unknown key 'colour'; valid: extends, description, seed, domain, gravity, time, particles, contact, "
+      f + ": /colour: unknown key 'colour'; valid: extends, description, seed, domain, gravity, time, particles, "
+          "contact, "
           "fluid, hydrodynamics, output, analysis, verification",
       f + ": /contact/normal_stiffness: 0 N/m is out of range; must be > 0 N/m",
       f + ": /contact/restitution: 1.5 is out of range; must be <= 1",
@@ -252,8 +255,9 @@ TEST_CASE("integers: integral numbers are accepted, fractions are not") {
 TEST_CASE("required top-level blocks") {
   TempDir dir("required");
   const std::string f = dir.write("r.json", R"({"description": "x"})");
-  CHECK(errors_of(f) == std::vector<std::string>{f + ": missing required key 'time' (Time stepping.)",
-                                                 f + ": missing required key 'particles' (One monodisperse particle species.)"});
+  CHECK(errors_of(f) ==
+        std::vector<std::string>{f + ": missing required key 'time' (Time stepping.)",
+                                 f + ": missing required key 'particles' (One monodisperse particle species.)"});
 }
 
 TEST_CASE("cross-field rules") {
@@ -266,22 +270,25 @@ TEST_CASE("cross-field rules") {
   m["output"] = {{"snapshot_interval", 1e-6}};
   const std::string f = dir.write("x.json", m.dump());
   CHECK(errors_of(f) ==
-        std::vector<std::string>{
-            f + ": /time/cfd_step: must be an integer multiple of /time/dem_step (1e-05 s); got 1.5e-05 s = 1.5 DEM steps",
-            f + ": /output/snapshot_interval: 1e-06 s is shorter than one DEM step (1e-05 s)",
-            f + ": /particles/length: a spherocylinder needs length > diameter (3 mm); got 3 mm (for a sphere use shape \"sphere\")"});
+        std::vector<std::string>{f + ": /time/cfd_step: must be an integer multiple of /time/dem_step (1e-05 s); got "
+                                     "1.5e-05 s = 1.5 DEM steps",
+                                 f + ": /output/snapshot_interval: 1e-06 s is shorter than one DEM step (1e-05 s)",
+                                 f + ": /particles/length: a spherocylinder needs length > diameter (3 mm); got 3 mm "
+                                     "(for a sphere use shape \"sphere\")"});
   m = minimal_case();
   m["particles"]["shape"] = "spherocylinder";
   const std::string g = dir.write("y.json", m.dump());
-  CHECK(errors_of(g) == std::vector<std::string>{g + ": /particles: missing required key 'length' (a spherocylinder needs "
-                                                     "its total tip-to-tip length, > diameter 5 mm)"});
+  CHECK(errors_of(g) ==
+        std::vector<std::string>{g + ": /particles: missing required key 'length' (a spherocylinder needs "
+                                     "its total tip-to-tip length, > diameter 5 mm)"});
   m = minimal_case();
   m["particles"]["length"] = 0.01;
   m["domain"] = {{"size", {0.15, 0.004, 1.0}}};
   const std::string h = dir.write("z.json", m.dump());
-  CHECK(errors_of(h) == std::vector<std::string>{
-                            h + ": /particles/length: a sphere's length is its diameter (5 mm); got 10 mm; remove /particles/length",
-                            h + ": /domain/size: the column (0.004 m in y) must be larger than a particle (0.005 m)"});
+  CHECK(errors_of(h) ==
+        std::vector<std::string>{
+            h + ": /particles/length: a sphere's length is its diameter (5 mm); got 10 mm; remove /particles/length",
+            h + ": /domain/size: the column (0.004 m in y) must be larger than a particle (0.005 m)"});
   // 1e-4 / 1e-5 is not exactly 10 in floating point: still a whole number of steps.
   m = minimal_case();
   m["time"]["dem_step"] = 2e-5;
@@ -298,23 +305,27 @@ TEST_CASE("the initial state: one source; a bed file to generate need not exist,
   CHECK(c.path_of("/particles/initial/file") == dir.path / "cache/beds/bed.h5");
   m["particles"]["initial"] = {{"file", "beds/bed.h5"}};
   const std::string f = dir.write("f.json", m.dump());
-  CHECK(errors_of(f) == std::vector<std::string>{f + ": /particles/initial/file: 'beds/bed.h5' does not exist (resolved to " +
-                                                 (dir.path / "beds/bed.h5").string() +
-                                                 "); add a generate block to create it on the first run"});
+  CHECK(errors_of(f) ==
+        std::vector<std::string>{f + ": /particles/initial/file: 'beds/bed.h5' does not exist (resolved to " +
+                                 (dir.path / "beds/bed.h5").string() +
+                                 "); add a generate block to create it on the first run"});
   dir.write("beds/bed.h5", "x");
   CHECK(errors_of(f).empty());
   m["particles"]["initial"] = json::object();
   const std::string g = dir.write("g.json", m.dump());
-  CHECK(errors_of(g) == std::vector<std::string>{
-                            g + ": /particles/initial: give one of file, generate (optionally with file as its cache) or list"});
+  CHECK(errors_of(g) ==
+        std::vector<std::string>{
+            g + ": /particles/initial: give one of file, generate (optionally with file as its cache) or list"});
   m["particles"]["count"] = 2;
   m["particles"]["initial"] = {{"list", {{{"position", {0.1, 0.1, 0.1}}}}}, {"generate", json::object()}};
   const std::string h = dir.write("h.json", m.dump());
-  CHECK(errors_of(h) == std::vector<std::string>{h + ": /particles/initial/list: an explicit list excludes file and generate",
-                                                 h + ": /particles/initial/list: has 1 particles, but /particles/count is 2"});
+  CHECK(errors_of(h) ==
+        std::vector<std::string>{h + ": /particles/initial/list: an explicit list excludes file and generate",
+                                 h + ": /particles/initial/list: has 1 particles, but /particles/count is 2"});
   m["particles"]["initial"] = {{"list", {{{"position", {0.1, 0.1, 0.1}}}, {{"velocity", {0, 0, 1}}}}}};
   const std::string i = dir.write("i.json", m.dump());
-  CHECK(errors_of(i) == std::vector<std::string>{i + ": /particles/initial/list/1: missing required key 'position' (Centre.)"});
+  CHECK(errors_of(i) ==
+        std::vector<std::string>{i + ": /particles/initial/list/1: missing required key 'position' (Centre.)"});
   m["particles"]["initial"]["list"][1]["position"] = {0.05, 0.05, 0.05};
   const Case l = load_case(dir.write("l.json", m.dump()));
   CHECK(l.json().at("/particles/initial/list/0/velocity"_json_pointer) == json::array({0, 0, 0}));
@@ -352,16 +363,19 @@ TEST_CASE("overrides (--set): JSON when it parses, else a string; null removes; 
   CHECK_FALSE(load_case(f, {"/fluid=null"}).has("/fluid"));
   // Errors: where from, and what.
   CHECK(errors_of(f, {"/time/edn=3"}) ==
-        std::vector<std::string>{"--set: /time/edn: unknown key 'edn' (did you mean 'end'?); valid: end, dem_step, cfd_step"});
+        std::vector<std::string>{
+            "--set: /time/edn: unknown key 'edn' (did you mean 'end'?); valid: end, dem_step, cfd_step"});
   CHECK(errors_of(f, {"/fluid/inlet/u_over_umf=fast"}) ==
         std::vector<std::string>{"--set: /fluid/inlet/u_over_umf: expected a number, got string \"fast\""});
   json with_gravity = minimal_case();
   with_gravity["gravity"] = {0, 0, -9.81};
   CHECK(errors_of(dir.write("g.json", with_gravity.dump()), {"/gravity/2=null"}) ==
-        std::vector<std::string>{"--set /gravity/2=null: /gravity is an array; null removes object keys only, so give the whole array"});
+        std::vector<std::string>{
+            "--set /gravity/2=null: /gravity is an array; null removes object keys only, so give the whole array"});
   CHECK(errors_of(f, {"time/end=3", "/time/end", "/time/end/x=1"}) ==
         std::vector<std::string>{
-            "--set 'time/end=3': 'time/end' is not a JSON pointer; expected /json/pointer=value, e.g. /fluid/inlet/u_over_umf=2.3",
+            "--set 'time/end=3': 'time/end' is not a JSON pointer; expected /json/pointer=value, e.g. "
+            "/fluid/inlet/u_over_umf=2.3",
             "--set '/time/end': no '='; expected /json/pointer=value, e.g. /fluid/inlet/u_over_umf=2.3",
             "--set /time/end/x=1: /time/end is number 0.01, not an object, so it has no key 'x'"});
 }
@@ -372,11 +386,12 @@ TEST_CASE("an error in a base file is reported with the base file's name") {
   base["contact"] = {{"frction", 0.3}};
   const std::string b = dir.write("base.json", base.dump());
   const std::string top = dir.write("top.json", R"({"extends": "base.json", "contact": {"skin": -1}})");
-  CHECK(errors_of(top) == std::vector<std::string>{
-                              b + ": /contact/frction: unknown key 'frction' (did you mean 'friction'?); valid: normal_stiffness, "
-                                  "tangential_stiffness_ratio, restitution, tangential_damping_ratio, friction, rolling_model, "
-                                  "rolling_friction, skin, limit_normal_force, wall",
-                              top + ": /contact/skin: -1 m is out of range; must be > 0 m"});
+  CHECK(errors_of(top) ==
+        std::vector<std::string>{
+            b + ": /contact/frction: unknown key 'frction' (did you mean 'friction'?); valid: normal_stiffness, "
+                "tangential_stiffness_ratio, restitution, tangential_damping_ratio, friction, rolling_model, "
+                "rolling_friction, skin, limit_normal_force, wall",
+            top + ": /contact/skin: -1 m is out of range; must be > 0 m"});
 }
 
 TEST_CASE("hydrodynamic models are checked against the registry") {
@@ -390,7 +405,8 @@ TEST_CASE("hydrodynamic models are checked against the registry") {
         std::vector<std::string>{
             f + ": /hydrodynamics/drag/model: unknown drag model 'test_stoks' (did you mean 'test_stokes'?); valid: "
                 "test_sphere_only, test_stokes",
-            f + ": /hydrodynamics/lift/params/coeficient: unknown parameter 'coeficient' of lift model 'test_lift' (did you "
+            f + ": /hydrodynamics/lift/params/coeficient: unknown parameter 'coeficient' of lift model 'test_lift' "
+                "(did you "
                 "mean 'coefficient'?); valid: coefficient",
             f + ": /hydrodynamics/torque/params/coefficient: expected a number, got string \"big\""});
   // Without a registry only the structure is checked.
@@ -407,17 +423,21 @@ TEST_CASE("model parameters are completed in the merged case, and a model that r
   json m = minimal_case();
   m["hydrodynamics"] = {{"drag", {{"model", "test_stokes"}, {"params", {{"voidage", "test_unity"}}}}}};
   const Case c = load_case(dir.write("p.json", m.dump()), {}, &test_registry());
-  CHECK(c.json().at("/hydrodynamics/drag/params"_json_pointer) ==
-        json{{"voidage", "test_unity"}, {"reynolds", "superficial"}, {"scale", 1.0}, {"repeat", 1}, {"verbose", false},
-             {"coefficients", json::object()}});
+  CHECK(c.json().at("/hydrodynamics/drag/params"_json_pointer) == json{{"voidage", "test_unity"},
+                                                                       {"reynolds", "superficial"},
+                                                                       {"scale", 1.0},
+                                                                       {"repeat", 1},
+                                                                       {"verbose", false},
+                                                                       {"coefficients", json::object()}});
   m["particles"]["shape"] = "spherocylinder";
   m["particles"]["diameter"] = 0.003;
   m["particles"]["length"] = 0.012;
   m["hydrodynamics"] = {{"drag", {{"model", "test_sphere_only"}}}};
   const std::string f = dir.write("rod.json", m.dump());
   CHECK(errors_of(f, {}, &test_registry()) ==
-        std::vector<std::string>{f + ": /hydrodynamics/drag: drag model 'test_sphere_only' refused: handles spheres only, "
-                                     "got a spherocylinder (particles: spherocylinder d = 3 mm, L = 12 mm)"});
+        std::vector<std::string>{f +
+                                 ": /hydrodynamics/drag: drag model 'test_sphere_only' refused: handles spheres only, "
+                                 "got a spherocylinder (particles: spherocylinder d = 3 mm, L = 12 mm)"});
 }
 
 TEST_CASE("Case accessors say where and what") {
@@ -438,7 +458,8 @@ TEST_CASE("docs/case-reference.md is generated from the schema") {
 
 TEST_CASE("every key of the schema is documented") {
   std::vector<std::string> undocumented;
-  std::function<void(const nlohmann::ordered_json&, const std::string&)> walk = [&](const auto& node, const std::string& p) {
+  std::function<void(const nlohmann::ordered_json&, const std::string&)> walk = [&](const auto& node,
+                                                                                    const std::string& p) {
     if (!p.empty() && !node.contains("doc")) undocumented.push_back(p);
     if (node.contains("properties"))
       for (const auto& [k, v] : node.at("properties").items()) walk(v, p + "/" + k);

@@ -95,7 +95,8 @@ TEST_CASE("the hydrodynamics of Table 1") {
   CHECK(sp.string("/hydrodynamics/drag/params/voidage") == "di_felice");
   CHECK(sp.string("/hydrodynamics/lift/model") == "zastawny");
   CHECK(sp.string("/hydrodynamics/torque/model") == "zastawny");
-  for (const char* f : {"drag", "lift", "torque"}) CHECK(mp.string(std::string("/hydrodynamics/") + f + "/model") == "sanjeevi_padding_mp");
+  for (const char* f : {"drag", "lift", "torque"})
+    CHECK(mp.string(std::string("/hydrodynamics/") + f + "/model") == "sanjeevi_padding_mp");
   CHECK_FALSE(mp.json().at("/hydrodynamics/drag/params"_json_pointer).contains("voidage"));
   CHECK(drag_only.string("/hydrodynamics/drag/model") == "sanjeevi_padding_mp");
   CHECK_FALSE(drag_only.has("/hydrodynamics/lift"));
@@ -117,10 +118,10 @@ TEST_CASE("the variants differ only where they must") {
   // as settled: one AR-4 rod keeps rocking, cases/mema2020/README.md), its U_mf, and the AR-4-only
   // lift and torque; same drag.
   const auto ar1_sp = differences(ar1, sp);
-  CHECK(all_within(ar1_sp, {"/description", "/particles/shape", "/particles/diameter", "/particles/length",
-                            "/particles/initial/file", "/particles/initial/generate/method",
-                            "/particles/initial/generate/max_speed", "/fluid/inlet/u_mf",
-                            "/hydrodynamics/lift", "/hydrodynamics/torque"}));
+  CHECK(all_within(
+      ar1_sp, {"/description", "/particles/shape", "/particles/diameter", "/particles/length",
+               "/particles/initial/file", "/particles/initial/generate/method", "/particles/initial/generate/max_speed",
+               "/fluid/inlet/u_mf", "/hydrodynamics/lift", "/hydrodynamics/torque"}));
   CHECK(ar1.json().at("/hydrodynamics/drag"_json_pointer) == sp.json().at("/hydrodynamics/drag"_json_pointer));
 }
 

@@ -58,7 +58,7 @@ TEST_CASE("the bed generator's member defaults are the schema's", "[case][defaul
   CHECK(s.method == d.method);
   CHECK(s.region_min == d.region_min);  // null in the schema: the column
   CHECK(s.region_max == d.region_max);
-  CHECK(s.spacing == d.spacing);        // null in the schema: from the particle size
+  CHECK(s.spacing == d.spacing);  // null in the schema: from the particle size
   CHECK(s.jitter == d.jitter);
   CHECK(s.tilt_deg == d.tilt_deg);
   CHECK(s.batch_size == d.batch_size);

@@ -81,7 +81,13 @@ Result run(const std::vector<std::string>& args, const std::string& plugin_path 
 //! Bad input: exit 2, nothing on stdout, exactly one line on stderr: "error: <where>: <what>".
 std::string bad_input(const std::vector<std::string>& args, const std::string& plugin_path = kGood) {
   const Result r = run(args, plugin_path);
-  INFO("fluidbed " << [&] { std::string s; for (const auto& a : args) s += a + " "; return s; }() << "\nstderr: " << r.err);
+  INFO("fluidbed " <<
+       [&] {
+         std::string s;
+         for (const auto& a : args) s += a + " ";
+         return s;
+       }()
+                   << "\nstderr: " << r.err);
   CHECK(r.rc == 2);
   CHECK(r.out.empty());
   const auto lines = r.err_lines();
@@ -105,10 +111,15 @@ const char* kCase = R"({
   "hydrodynamics": {"drag": {"model": "test_stokes"}, "lift": {"model": "test_lift"}}
 })";
 
-const std::vector<std::string> kState = {"--shape", "spherocylinder:0.003:0.012", "--rho-f", "1.2", "--mu-f", "1.568e-5",
-                                         "--slip", "-1e-3,0,2.5e-3", "--axis", "0,0,-2", "--fluid-fraction", "0.5"};
+const std::vector<std::string> kState = {"--shape",          "spherocylinder:0.003:0.012",
+                                         "--rho-f",          "1.2",
+                                         "--mu-f",           "1.568e-5",
+                                         "--slip",           "-1e-3,0,2.5e-3",
+                                         "--axis",           "0,0,-2",
+                                         "--fluid-fraction", "0.5"};
 
-std::vector<std::string> eval_args(const std::string& family, const std::string& model, std::vector<std::string> extra = {}) {
+std::vector<std::string> eval_args(const std::string& family, const std::string& model,
+                                   std::vector<std::string> extra = {}) {
   std::vector<std::string> a{"closure", "eval", "--family", family, "--model", model};
   a.insert(a.end(), kState.begin(), kState.end());
   a.insert(a.end(), extra.begin(), extra.end());
@@ -122,8 +133,9 @@ TEST_CASE("version and usage") {
   CHECK(v.rc == 0);
   CHECK(v.out == "fluidbed " + std::string(fluidbed::build_info::version) + "\n");
   CHECK(v.err.empty());
-  CHECK(bad_input({"modles"}) == "error: fluidbed: unknown command 'modles' (did you mean 'models'?); valid commands: "
-                                 "--version, models, check, run, closure, bench, mixing, compare");
+  CHECK(bad_input({"modles"}) ==
+        "error: fluidbed: unknown command 'modles' (did you mean 'models'?); valid commands: "
+        "--version, models, check, run, closure, bench, mixing, compare");
   CHECK(bad_input({"closure", "evl"}) == "error: fluidbed closure: unknown subcommand 'evl'; valid: eval, bench");
 }
 
@@ -136,15 +148,21 @@ TEST_CASE("models --json: an array of model objects on stdout, nothing on stderr
   REQUIRE(models.size() >= 6);
   bool found = false;
   for (const auto& m : models) {
-    for (const char* key : {"family", "name", "origin", "version", "summary", "parameters", "citation", "validity", "needs"})
+    for (const char* key :
+         {"family", "name", "origin", "version", "summary", "parameters", "citation", "validity", "needs"})
       CHECK(m.contains(key));
     if (m["name"] == "test_stokes") {
       found = true;
       CHECK(m["family"] == "drag");
       CHECK(m["origin"] == kGood);
       CHECK(m["version"] == "1.2.3");
-      CHECK(m["parameters"][2] == json{{"name", "scale"}, {"type", "number"}, {"default", 1.0}, {"units", ""},
-                                       {"minimum", 0.0},  {"maximum", 100.0}, {"choices", json::array()},
+      CHECK(m["parameters"][2] == json{{"name", "scale"},
+                                       {"type", "number"},
+                                       {"default", 1.0},
+                                       {"units", ""},
+                                       {"minimum", 0.0},
+                                       {"maximum", 100.0},
+                                       {"choices", json::array()},
                                        {"doc", "multiplier of the Stokes coefficient"}});
     }
   }
@@ -155,7 +173,8 @@ TEST_CASE("models --json: an array of model objects on stdout, nothing on stderr
   CHECK(text.rc == 0);
   CHECK_THAT(text.out, Catch::Contains("drag test_stokes 1.2.3: Stokes drag for tests"));
   CHECK(bad_input({"models", "--family", "dragg"}) ==
-        "error: fluidbed models --family: unknown family 'dragg' (did you mean 'drag'?); valid: drag, lift, torque, voidage");
+        "error: fluidbed models --family: unknown family 'dragg' (did you mean 'drag'?); valid: drag, lift, torque, "
+        "voidage");
   CHECK(bad_input({"models", "--jsn"}) ==
         "error: fluidbed models: unknown option '--jsn' (did you mean '--json'?); valid options: --family, --json");
 }
@@ -168,7 +187,8 @@ TEST_CASE("plugin load failures: exit 2, one line each, all of them") {
   const auto lines = r.err_lines();
   REQUIRE(lines.size() == 3);
   CHECK(lines[0] == "error: " + kPlugins + "/test_nothing.so: the plugin registered no models");
-  CHECK_THAT(lines[1], Catch::StartsWith("error: " + kPlugins + "/test_abi_major.so: plugin built for fluidbed plugin ABI 2.3, but"));
+  CHECK_THAT(lines[1], Catch::StartsWith("error: " + kPlugins +
+                                         "/test_abi_major.so: plugin built for fluidbed plugin ABI 2.3, but"));
   CHECK(lines[2] == "error: /no/such/dir: plugin search path entry does not exist");
 }
 
@@ -194,18 +214,23 @@ TEST_CASE("check: silent on success, every error on stderr, the merged case on r
   const Result e = run({"check", b});
   CHECK(e.rc == 2);
   CHECK(e.out.empty());
-  CHECK(e.err_lines() == std::vector<std::string>{
-                             "error: " + b + ": /contact/restitution: 2 is out of range; must be <= 1",
-                             "error: " + b + ": /time/edn: unknown key 'edn' (did you mean 'end'?); valid: end, dem_step, cfd_step",
-                             "error: " + b + ": /hydrodynamics/drag/model: unknown drag model 'test_stoke' (did you mean "
-                                             "'test_stokes'?); valid: test_sphere_only, test_stokes"});
+  CHECK(e.err_lines() ==
+        std::vector<std::string>{
+            "error: " + b + ": /contact/restitution: 2 is out of range; must be <= 1",
+            "error: " + b + ": /time/edn: unknown key 'edn' (did you mean 'end'?); valid: end, dem_step, cfd_step",
+            "error: " + b +
+                ": /hydrodynamics/drag/model: unknown drag model 'test_stoke' (did you mean "
+                "'test_stokes'?); valid: test_sphere_only, test_stokes"});
   const std::string malformed = write_case("malformed.json", "{\n  \"time\": {\"end\": 1,}\n}");
   CHECK(bad_input({"check", malformed}) ==
-        "error: " + malformed + ": line 2, column 21: syntax error while parsing object key - unexpected '}'; expected string literal");
+        "error: " + malformed +
+            ": line 2, column 21: syntax error while parsing object key - unexpected '}'; expected string literal");
   CHECK(bad_input({"check", "/no/such/case.json"}) == "error: /no/such/case.json: cannot open case file: no such file");
-  CHECK(bad_input({"check"}) == "error: fluidbed check: expected the case file; usage: fluidbed check CASE.json [--set "
-                                "/json/pointer=value ...] [--print-merged] | fluidbed check --print-reference | --print-schema");
-  CHECK(bad_input({"check", ok, "--set", "/time/end=soon"}) == "error: --set: /time/end: expected a number, got string \"soon\"");
+  CHECK(bad_input({"check"}) ==
+        "error: fluidbed check: expected the case file; usage: fluidbed check CASE.json [--set "
+        "/json/pointer=value ...] [--print-merged] | fluidbed check --print-reference | --print-schema");
+  CHECK(bad_input({"check", ok, "--set", "/time/end=soon"}) ==
+        "error: --set: /time/end: expected a number, got string \"soon\"");
 }
 
 TEST_CASE("check --print-reference is the committed docs/case-reference.md") {
@@ -226,7 +251,8 @@ TEST_CASE("closure eval: one JSON object, drag composed with its voidage model, 
   // By hand: the test plugin's Stokes law times its power-law voidage factor, evaluated with the drag's Re.
   const double mu = 1.568e-5, rho = 1.2, eps = 0.5;
   const double d = 0.003, L = 0.012;
-  const double dv = std::cbrt(6.0 / std::numbers::pi * (std::numbers::pi * d * d / 4 * (L - d) + std::numbers::pi * d * d * d / 6));
+  const double dv =
+      std::cbrt(6.0 / std::numbers::pi * (std::numbers::pi * d * d / 4 * (L - d) + std::numbers::pi * d * d * d / 6));
   const double speed = std::hypot(1e-3, 2.5e-3);
   const double re = rho * dv * eps * speed / mu;
   const double beta = 2.0 * 3.0 * std::numbers::pi * mu * dv * eps * std::pow(eps, -2.0) * (1.0 + 0.01 * re);
@@ -255,21 +281,27 @@ TEST_CASE("closure eval: lift, torque and voidage") {
 }
 
 TEST_CASE("closure eval: every bad input is one clear line and exit 2") {
-  CHECK(bad_input({"closure", "eval", "--model", "test_stokes"}) == "error: fluidbed closure eval: option --family is required");
-  CHECK(bad_input(eval_args("drag", "test_stoke")) == "error: fluidbed closure eval --model: unknown drag model 'test_stoke' (did "
-                                                  "you mean 'test_stokes'?); valid: test_sphere_only, test_stokes");
+  CHECK(bad_input({"closure", "eval", "--model", "test_stokes"}) ==
+        "error: fluidbed closure eval: option --family is required");
+  CHECK(bad_input(eval_args("drag", "test_stoke")) ==
+        "error: fluidbed closure eval --model: unknown drag model 'test_stoke' (did "
+        "you mean 'test_stokes'?); valid: test_sphere_only, test_stokes");
   CHECK(bad_input(eval_args("frag", "x")) ==
-        "error: fluidbed closure eval --family: unknown family 'frag' (did you mean 'drag'?); valid: drag, lift, torque, voidage");
+        "error: fluidbed closure eval --family: unknown family 'frag' (did you mean 'drag'?); valid: drag, lift, "
+        "torque, voidage");
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--param", "reynolds=superficia"})) ==
-        "error: fluidbed closure eval --param reynolds: 'superficia' is not a valid choice (did you mean 'superficial'?); "
+        "error: fluidbed closure eval --param reynolds: 'superficia' is not a valid choice (did you mean "
+        "'superficial'?); "
         "valid: superficial, interstitial");
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--param", "scale"})) ==
         "error: fluidbed closure eval --param: expected key=value, got 'scale'");
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--shape", "rod:1"})) ==
-        "error: fluidbed closure eval --shape: unknown shape 'rod'; expected sphere:D or spherocylinder:D:L (diameter D and "
+        "error: fluidbed closure eval --shape: unknown shape 'rod'; expected sphere:D or spherocylinder:D:L (diameter "
+        "D and "
         "total length L in metres), got 'rod:1'");
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--shape", "spherocylinder:0.003:0.002"})) ==
-        "error: fluidbed closure eval --shape: the total length L must exceed the diameter D (0.003 m), got 0.002; for L = D "
+        "error: fluidbed closure eval --shape: the total length L must exceed the diameter D (0.003 m), got 0.002; for "
+        "L = D "
         "use sphere:D");
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--slip", "1,2"})) ==
         "error: fluidbed closure eval --slip: expected three comma-separated numbers X,Y,Z, got '1,2'");
@@ -284,14 +316,16 @@ TEST_CASE("closure eval: every bad input is one clear line and exit 2") {
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--re", "5"})) ==
         "error: fluidbed closure eval --re: only for --family voidage (other families compute Re themselves)");
   CHECK(bad_input(eval_args("drag", "test_sphere_only")) ==
-        "error: fluidbed closure eval: drag model 'test_sphere_only' refused: handles spheres only, got a spherocylinder");
+        "error: fluidbed closure eval: drag model 'test_sphere_only' refused: handles spheres only, got a "
+        "spherocylinder");
   CHECK(bad_input(eval_args("drag", "test_stokes", {"--slpi", "1"})) ==
         "error: fluidbed closure eval: unknown option '--slpi' (did you mean '--slip'?); valid options: --axis, "
         "--family, --fluid-fraction, --model, --mu-f, --param, --re, --rho-f, --shape, --slip");
 }
 
 TEST_CASE("closure bench --json prints its timings") {
-  const Result r = run({"closure", "bench", "--model", "test_stokes", "--n", "200", "--threads", "1", "--seconds", "0.001", "--json"});
+  const Result r = run(
+      {"closure", "bench", "--model", "test_stokes", "--n", "200", "--threads", "1", "--seconds", "0.001", "--json"});
   INFO(r.err);
   REQUIRE(r.rc == 0);
   const json j = json::parse(r.out);
@@ -302,5 +336,6 @@ TEST_CASE("closure bench --json prints its timings") {
   CHECK(bad_input({"closure", "bench", "--model", "nothing"}) ==
         "error: fluidbed closure bench: nothing to run for --model nothing; valid models: test_lift, test_power, "
         "test_sphere_only, test_stokes, test_torque, test_unity, mp_set, sp_set");
-  CHECK(bad_input({"closure", "bench", "--n", "0"}) == "error: fluidbed closure bench --n: must be an integer in [1, 1e8], got 0");
+  CHECK(bad_input({"closure", "bench", "--n", "0"}) ==
+        "error: fluidbed closure bench --n: must be an integer in [1, 1e8], got 0");
 }

@@ -99,8 +99,10 @@ int main(int argc, char** argv) {
   std::size_t n = 32500;
   int reps = 200;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--n")) n = std::stoul(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--reps")) reps = std::stoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--n"))
+      n = std::stoul(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--reps"))
+      reps = std::stoi(argv[i + 1]);
   }
   const States s = make_states(n);
   const double rho = 1.2, mu = 1.568e-5;
@@ -119,18 +121,24 @@ int main(int argc, char** argv) {
   for (const fluidbed::ModelInfo* m : registry.models()) {
     const fluidbed_shape shape = m->name == "gidaspow" ? sphere : ar4;
     if (m->family == fluidbed::Family::drag) {
-      drags.push_back(std::make_unique<fluidbed::DragModel>(registry, m->name, nlohmann::json::object(), shape, "bench"));
+      drags.push_back(
+          std::make_unique<fluidbed::DragModel>(registry, m->name, nlohmann::json::object(), shape, "bench"));
       fluidbed::DragModel* d = drags.back().get();
-      cases.push_back({"drag", m->name, "plugin (" + d->describe() + ")",
-                       [d, &batch, &out, &re] { d->evaluate(batch, out.data(), 1, re.data(), 1); }, {}});
+      cases.push_back({"drag",
+                       m->name,
+                       "plugin (" + d->describe() + ")",
+                       [d, &batch, &out, &re] { d->evaluate(batch, out.data(), 1, re.data(), 1); },
+                       {}});
     } else {
       fluidbed::ErrorList errors;
-      instances.push_back(registry.create(*m, registry.resolve_params(*m, nlohmann::json::object(), "bench", errors), shape));
+      instances.push_back(
+          registry.create(*m, registry.resolve_params(*m, nlohmann::json::object(), "bench", errors), shape));
       results.push_back(std::make_unique<fluidbed_result>(
           fluidbed_result{out.data(), m->family == fluidbed::Family::voidage ? 1u : 3u, nullptr, 0, 0}));
       fluidbed::ModelInstance* inst = instances.back().get();
       fluidbed_result* r = results.back().get();
-      cases.push_back({fluidbed::to_string(m->family), m->name, "plugin", [inst, r, &batch] { inst->evaluate(batch, *r); }, {}});
+      cases.push_back(
+          {fluidbed::to_string(m->family), m->name, "plugin", [inst, r, &batch] { inst->evaluate(batch, *r); }, {}});
     }
   }
   // the MP kernels without the ABI, by number type
@@ -139,8 +147,12 @@ int main(int argc, char** argv) {
   const cl::SanjeeviMultiParticleDrag drag(shape, cl::ReynoldsBasis::superficial);
   const cl::SanjeeviMultiParticleLift lift(shape, cl::ReynoldsBasis::superficial);
   const cl::SanjeeviMultiParticleTorque torque(shape, cl::ReynoldsBasis::superficial);
-  cases.push_back({"MP set", "kernels", "scalar double path (glibc exp/log)",
-                   [&] { scalar_loop(drag, air, s, out), scalar_loop(lift, air, s, out), scalar_loop(torque, air, s, out); }, {}});
+  cases.push_back(
+      {"MP set",
+       "kernels",
+       "scalar double path (glibc exp/log)",
+       [&] { scalar_loop(drag, air, s, out), scalar_loop(lift, air, s, out), scalar_loop(torque, air, s, out); },
+       {}});
   time_cases(cases, n, reps);
 
   std::printf("# closure bench: n = %zu particles, %d repetitions interleaved, one thread; ns per particle\n", n, reps);
@@ -148,10 +160,12 @@ int main(int argc, char** argv) {
   std::printf("%-7s %-20s %-40s %8s %8s\n", "family", "model", "path", "min", "median");
   double mp_min = 0, mp_median = 0;
   for (const Case& c : cases) {
-    std::printf("%-7s %-20s %-40s %8.1f %8.1f\n", c.family.c_str(), c.model.c_str(), c.path.c_str(), c.min(), c.median());
+    std::printf("%-7s %-20s %-40s %8.1f %8.1f\n", c.family.c_str(), c.model.c_str(), c.path.c_str(), c.min(),
+                c.median());
     if (c.model == "sanjeevi_padding_mp" && c.family != "MP set") mp_min += c.min(), mp_median += c.median();
   }
-  std::printf("%-7s %-20s %-40s %8.1f %8.1f\n", "MP set", "sanjeevi_padding_mp", "plugins, drag + lift + torque", mp_min, mp_median);
+  std::printf("%-7s %-20s %-40s %8.1f %8.1f\n", "MP set", "sanjeevi_padding_mp", "plugins, drag + lift + torque",
+              mp_min, mp_median);
   sink = out[n / 2];
   return 0;
 }

@@ -33,7 +33,7 @@ inline fluidbed_shape abi_shape_of(const cl::ParticleShape& s) {
 //! What one particle gives on the reference path.
 struct KernelResult {
   double beta = 0, beta_isolated = 0, factor = 1, re = 0;  // drag (beta = beta_isolated * factor); voidage: factor
-  cl::Vec3T<double> vector{0, 0, 0};                      // lift force or torque
+  cl::Vec3T<double> vector{0, 0, 0};                       // lift force or torque
   bool outside = false;
   bool composed = false;  // drag law composed with a voidage model
 };
@@ -90,9 +90,12 @@ inline KernelResult voidage_kernel(const std::string& model, double re, double f
   KernelResult r;
   cl::FactorOutput<double> out{};
   const fluidbed_shape sphere{FLUIDBED_SHAPE_SPHERE, 0.0053, 0.0053};  // checked, not used
-  if (model == "di_felice") out = standard::make_di_felice_voidage(json::object(), sphere).evaluate(re, fluid_fraction);
-  else if (model == "none") out = cl::NoVoidage{}.evaluate(re, fluid_fraction);
-  else throw std::runtime_error("no reference-path mapping for voidage model " + model);
+  if (model == "di_felice")
+    out = standard::make_di_felice_voidage(json::object(), sphere).evaluate(re, fluid_fraction);
+  else if (model == "none")
+    out = cl::NoVoidage{}.evaluate(re, fluid_fraction);
+  else
+    throw std::runtime_error("no reference-path mapping for voidage model " + model);
   r.factor = out.factor;
   r.outside = out.outside_validity;
   return r;

@@ -19,11 +19,14 @@ const cl::ParticleShape kAr1 = cl::ParticleShape::make_sphere(0.0053);
 const cl::SanjeeviDragTable kTable2{};
 
 //! A printed value with n decimals: |x - printed| <= half a unit of the last digit (plus round-off).
-bool printed(double x, double value, int decimals) { return std::fabs(x - value) <= 0.5 * std::pow(10.0, -decimals) + 1e-12; }
+bool printed(double x, double value, int decimals) {
+  return std::fabs(x - value) <= 0.5 * std::pow(10.0, -decimals) + 1e-12;
+}
 
 double deg(double d) { return d * pi / 180.0; }
 
-double cd_hs(double re, const cl::ParticleShape& s, double theta_deg, cl::LengthwiseArea area = cl::LengthwiseArea::cosine) {
+double cd_hs(double re, const cl::ParticleShape& s, double theta_deg,
+             cl::LengthwiseArea area = cl::LengthwiseArea::cosine) {
   const auto p = cl::hoelzer_sommerfeld_sphericities(s, deg(theta_deg), area);
   return cl::hoelzer_sommerfeld_drag_coefficient(re, p.sphericity, p.lengthwise, p.crosswise);
 }
@@ -100,7 +103,8 @@ TEST_CASE("closures: complete elliptic integral E(k) by the AGM", "[closures][do
   CHECK(e(std::sin(deg(80))) == Approx(1.0401143957060106).epsilon(1e-14));  // E(sin 80 deg), by quadrature
   // near k = 1 (theta -> 90 deg): E = 1 + (k'^2/2)(ln(4/k') - 1/2) + O(k'^4 ln k')
   const double kc = 1e-6;
-  CHECK(cl::complete_elliptic_e(std::sqrt(1 - kc * kc), kc) == Approx(1 + kc * kc / 2 * (std::log(4 / kc) - 0.5)).epsilon(1e-14));
+  CHECK(cl::complete_elliptic_e(std::sqrt(1 - kc * kc), kc) ==
+        Approx(1 + kc * kc / 2 * (std::log(4 / kc) - 0.5)).epsilon(1e-14));
 }
 
 TEST_CASE("docs/closures.md §2: Di Felice chi and factor", "[closures][documented]") {
@@ -141,11 +145,13 @@ TEST_CASE("docs/closures.md §3: Sanjeevi et al. 2018 isolated drag against the 
   CHECK(printed(cl::sanjeevi_isolated_cd_re(1e-12, std::log(1e-12), k0) / 24, 1.020, 3));
   CHECK(printed(cl::sanjeevi_isolated_cd_re(1e-12, std::log(1e-12), k90) / 24, 1.329, 3));
   // the sin^2 rule at 45 deg and Re 300: 0.853 (DNS 0.940, a known limit of the model)
-  const double cd45 = 0.5 * (cl::sanjeevi_isolated_drag_coefficient(300, k0) + cl::sanjeevi_isolated_drag_coefficient(300, k90));
+  const double cd45 =
+      0.5 * (cl::sanjeevi_isolated_drag_coefficient(300, k0) + cl::sanjeevi_isolated_drag_coefficient(300, k90));
   CHECK(printed(cd45, 0.853, 3));
   // C_d Re form equals C_d times Re
   for (double re : {0.1, 3.0, 300.0, 5000.0})
-    CHECK(cl::sanjeevi_isolated_cd_re(re, std::log(re), k90) == Approx(cl::sanjeevi_isolated_drag_coefficient(re, k90) * re).epsilon(1e-13));
+    CHECK(cl::sanjeevi_isolated_cd_re(re, std::log(re), k90) ==
+          Approx(cl::sanjeevi_isolated_drag_coefficient(re, k90) * re).epsilon(1e-13));
 }
 
 TEST_CASE("docs/closures.md §4: multi-particle drag, lift and T_p,isol sample values", "[closures][documented]") {
@@ -154,8 +160,8 @@ TEST_CASE("docs/closures.md §4: multi-particle drag, lift and T_p,isol sample v
   CHECK(printed(f90, 32.1, 1));
   CHECK(printed(f0, 13.7, 1));
   CHECK(printed(f90 / f0, 2.35, 2));
-  const double isolated_ratio =
-      cl::sanjeevi_isolated_drag_coefficient(100, kTable2.phi90) / cl::sanjeevi_isolated_drag_coefficient(100, kTable2.phi0);
+  const double isolated_ratio = cl::sanjeevi_isolated_drag_coefficient(100, kTable2.phi90) /
+                                cl::sanjeevi_isolated_drag_coefficient(100, kTable2.phi0);
   CHECK(printed(isolated_ratio, 2.37, 2));
   // dilute limit: Fbar_D(Re, 0) = F_d,isol exactly
   for (double re : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 1e4}) {
@@ -185,7 +191,8 @@ TEST_CASE("docs/closures.md §5: Zastawny Table 3 sample values and exponent sig
   CHECK(printed(cl::zastawny_coefficient(300, pi / 4, cl::kZastawnyTorqueTable3), 0.948, 3));
   CHECK(printed(cl::zastawny_coefficient(1000, pi / 4, cl::kZastawnyTorqueTable3), 0.879, 3));
   CHECK(printed(cl::zastawny_coefficient(1, pi / 4, cl::kZastawnyLiftTable3), 1.16, 2));
-  CHECK(printed(0.5 * (cl::sanjeevi_isolated_drag_coefficient(1, kTable2.phi90) - cl::sanjeevi_isolated_drag_coefficient(1, kTable2.phi0)),
+  CHECK(printed(0.5 * (cl::sanjeevi_isolated_drag_coefficient(1, kTable2.phi90) -
+                       cl::sanjeevi_isolated_drag_coefficient(1, kTable2.phi0)),
                 4.43, 2));
   // the 45-deg log-domain form equals the printed form
   for (double re : {0.1, 1.0, 300.0, 1e4})
@@ -217,7 +224,7 @@ TEST_CASE("docs/closures.md §6: direction vectors, sense check and degenerate c
   CHECK(el.x == Approx(0).margin(1e-16));
   CHECK(el.y == Approx(-1).epsilon(1e-15));  // -y: the Stokes result
   CHECK(el.z == Approx(0).margin(1e-16));
-  CHECK(et.z == Approx(1).epsilon(1e-15));   // +z: turns the particle broadside-on
+  CHECK(et.z == Approx(1).epsilon(1e-15));  // +z: turns the particle broadside-on
   // even in u
   const auto inc_neg = cl::incidence(cl::Vec3T<double>{-u.x, -u.y, -u.z}, w);
   const auto el_neg = cl::lift_direction(w, inc_neg);

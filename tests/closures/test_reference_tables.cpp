@@ -39,8 +39,8 @@ struct Checker {
   }
   void vector(const char* what, const cl::Vec3T<double>& v, const json& expected) const {
     const double a[3] = {v.x, v.y, v.z};
-    INFO(table.path.filename().string() << " row " << index << " " << what << ": actual " << fluidbed::test::vector_string(a)
-                                        << " expected " << expected.dump());
+    INFO(table.path.filename().string() << " row " << index << " " << what << ": actual "
+                                        << fluidbed::test::vector_string(a) << " expected " << expected.dump());
     CHECK(close_vector(a, expected, table.rtol, table.atol));
   }
   void flag(bool actual, const json& expected) const {
@@ -61,7 +61,8 @@ void check_row(const fluidbed::test::ReferenceTable& table, const json& row, con
     return;
   }
   const cl::ParticleState<double> s = state_of(row);
-  const auto r = fluidbed::test::model_kernel(table.family, table.model, row.at("params"), fluidbed::test::shape_of(row.at("shape")),
+  const auto r = fluidbed::test::model_kernel(table.family, table.model, row.at("params"),
+                                              fluidbed::test::shape_of(row.at("shape")),
                                               {row.at("rho_f").get<double>(), row.at("mu_f").get<double>()}, s);
   c.scalar("re", r.re, e.at("re"));
   if (e.contains("angle_deg"))

@@ -46,11 +46,21 @@ std::vector<cl::ParticleState<double>> random_states(std::size_t n, double dv, c
     u = cl::scaled(1.0 / cl::norm(u), u);
     p.fluid_fraction = 0.3 + 0.7 * uni(rng);
     switch (i % 11) {
-      case 0: w = {0, 0, 0}; break;                                      // zero slip
-      case 1: u = cl::scaled(1.0 / speed, w); break;                     // parallel
-      case 2: u = cl::Vec3T<double>{-w.y, w.x, 0}; u = cl::scaled(1.0 / cl::norm(u), u); break;  // perpendicular
-      case 3: p.fluid_fraction = 1.0; break;                             // eps_s = 0
-      default: break;
+      case 0:
+        w = {0, 0, 0};
+        break;  // zero slip
+      case 1:
+        u = cl::scaled(1.0 / speed, w);
+        break;  // parallel
+      case 2:
+        u = cl::Vec3T<double>{-w.y, w.x, 0};
+        u = cl::scaled(1.0 / cl::norm(u), u);
+        break;  // perpendicular
+      case 3:
+        p.fluid_fraction = 1.0;
+        break;  // eps_s = 0
+      default:
+        break;
     }
     p.slip = w;
     p.axis = u;
@@ -81,8 +91,8 @@ void compare_vector(const Kernel& k, const cl::FluidProperties& f, const std::ve
     for (int j = 0; j < W; ++j) {
       const auto ref = k.evaluate(f, s[start + j]);
       const double scale = cl::norm(ref.value);
-      INFO("particle " << start + j << " (" << out.value.x[j] << ", " << out.value.y[j] << ", " << out.value.z[j] << ") vs ("
-                       << ref.value.x << ", " << ref.value.y << ", " << ref.value.z << ")");
+      INFO("particle " << start + j << " (" << out.value.x[j] << ", " << out.value.y[j] << ", " << out.value.z[j]
+                       << ") vs (" << ref.value.x << ", " << ref.value.y << ", " << ref.value.z << ")");
       REQUIRE(same(out.value.x[j], ref.value.x, scale));
       REQUIRE(same(out.value.y[j], ref.value.y, scale));
       REQUIRE(same(out.value.z[j], ref.value.z, scale));
@@ -115,7 +125,9 @@ void all_kernels() {
   // voidage
   for (std::size_t start = 0; start + W <= s.size(); start += W) {
     cl::Block<W> re, eps;
-    for (int j = 0; j < W; ++j) re[j] = j == 0 ? 0.0 : std::pow(10.0, -6.0 + 12.0 * ((start + j) % 97) / 96.0), eps[j] = s[start + j].fluid_fraction;
+    for (int j = 0; j < W; ++j)
+      re[j] = j == 0 ? 0.0 : std::pow(10.0, -6.0 + 12.0 * ((start + j) % 97) / 96.0),
+      eps[j] = s[start + j].fluid_fraction;
     const auto out = cl::DiFeliceVoidage{}.evaluate(re, eps);
     for (int j = 0; j < W; ++j) {
       const auto ref = cl::DiFeliceVoidage{}.evaluate(re[j], eps[j]);
@@ -136,7 +148,7 @@ TEST_CASE("closures: vectorised exp and log against glibc", "[closures][simd]") 
   for (int it = 0; it < 200000; ++it) {
     B x, y;
     for (int j = 0; j < 4; ++j) {
-      x[j] = -708.0 + 1417.78 * uni(rng);                                    // the whole non-subnormal range
+      x[j] = -708.0 + 1417.78 * uni(rng);  // the whole non-subnormal range
       y[j] = j == 0 ? 1.0 + 1e-3 * (uni(rng) - 0.5) : std::exp(-744.0 + 1453.0 * uni(rng));  // incl. subnormals
     }
     const B ex = M::exp(x), ly = M::log(y);

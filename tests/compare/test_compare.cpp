@@ -70,9 +70,10 @@ struct Result {
 //! Runs a shell command in `cwd` (plugins from the build tree), capturing stdout and stderr.
 Result shell(const std::string& command, const fs::path& cwd, const std::string& env = "") {
   static int counter = 0;
-  const fs::path out = temp.root / ("out" + std::to_string(counter)), err = temp.root / ("err" + std::to_string(counter++));
-  const std::string cmd = "cd " + quote(cwd.string()) + " && FLUIDBED_PLUGIN_PATH=" + quote(FLUIDBED_PLUGIN_DIR) + " " + env +
-                          " " + command + " >" + quote(out.string()) + " 2>" + quote(err.string());
+  const fs::path out = temp.root / ("out" + std::to_string(counter)),
+                 err = temp.root / ("err" + std::to_string(counter++));
+  const std::string cmd = "cd " + quote(cwd.string()) + " && FLUIDBED_PLUGIN_PATH=" + quote(FLUIDBED_PLUGIN_DIR) + " " +
+                          env + " " + command + " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int status = std::system(cmd.c_str());
   Result r;
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -90,20 +91,20 @@ Result run_fluidbed(const std::vector<std::string>& args, const fs::path& cwd, c
 // The tiny DEM-only case: 120 spheres settled in a 40 x 40 x 120 mm column (bed generated on the
 // first run into bed.h5 and shared by the others), mixing analysis on a 1 x 1 x 6 grid.
 void write_tiny_case(const fs::path& dir, double end = 0.02) {
-  const json c = {{"description", "tiny DEM-only case of the compare tests"},
-                  {"seed", 3},
-                  {"domain", {{"size", {0.04, 0.04, 0.12}}}},
-                  {"time", {{"end", end}, {"dem_step", 1e-5}}},
-                  {"particles",
-                   {{"count", 120},
-                    {"shape", "sphere"},
-                    {"diameter", 0.0053},
-                    {"density", 2500},
-                    {"initial",
-                     {{"file", "bed.h5"},
-                      {"generate", {{"max_time", 2.0}, {"max_speed", 0.05}, {"max_kinetic_energy", 1e-6}}}}}}},
-                  {"output", {{"snapshot_interval", 0.01}, {"series_interval", 0.002}, {"checkpoint_interval", 0.01}}},
-                  {"analysis", {{"mixing", {{"grid", {1, 1, 6}}}}}}};
+  const json c = {
+      {"description", "tiny DEM-only case of the compare tests"},
+      {"seed", 3},
+      {"domain", {{"size", {0.04, 0.04, 0.12}}}},
+      {"time", {{"end", end}, {"dem_step", 1e-5}}},
+      {"particles",
+       {{"count", 120},
+        {"shape", "sphere"},
+        {"diameter", 0.0053},
+        {"density", 2500},
+        {"initial",
+         {{"file", "bed.h5"}, {"generate", {{"max_time", 2.0}, {"max_speed", 0.05}, {"max_kinetic_energy", 1e-6}}}}}}},
+      {"output", {{"snapshot_interval", 0.01}, {"series_interval", 0.002}, {"checkpoint_interval", 0.01}}},
+      {"analysis", {{"mixing", {{"grid", {1, 1, 6}}}}}}};
   write_file_atomically(dir / "tiny.json", c.dump(2));
 }
 
@@ -169,7 +170,8 @@ TEST_CASE("sweep file: groups expand into named runs with their overrides in ord
   std::vector<std::string> names;
   for (const auto& r : s.runs) names.push_back(r.name);
   // File order, the product of the swept values; the third group's run is the first one again.
-  CHECK(names == std::vector<std::string>{"a_0.5_false", "a_0.9_false", "b_0.5_false", "b_0.9_false", "a_slow", "a_rough"});
+  CHECK(names ==
+        std::vector<std::string>{"a_0.5_false", "a_0.9_false", "b_0.5_false", "b_0.9_false", "a_slow", "a_rough"});
   CHECK(s.case_names == std::vector<std::string>{"a", "b"});
   // Sweep, group, case, swept value: later ones win when `fluidbed run` applies them in order.
   CHECK(s.runs[2].overrides == std::vector<std::string>{"/time/end=0.01", "/seed=5", "/contact/friction=0.3",
@@ -320,7 +322,8 @@ TEST_CASE("compare: a run with a bad override fails with its message, the others
 TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninterrupted one") {
   const fs::path dir = folder("resume");
   write_tiny_case(dir, 0.15);
-  write(dir / "sweep.json", R"({"groups": [{"cases": {"long": "tiny.json"}, "sets": {"e": {"/contact/restitution": 0.7}}}]})");
+  write(dir / "sweep.json",
+        R"({"groups": [{"cases": {"long": "tiny.json"}, "sets": {"e": {"/contact/restitution": 0.7}}}]})");
   const fs::path out = dir / "runs" / "sweep", run = out / "runs" / "long_e";
 
   // Start the sweep, stop it (SIGTERM, as a scheduler does) after the run's second checkpoint.
@@ -379,7 +382,8 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
   CHECK_THAT(read_text_file(out / "logs" / "long_e.log"), Catch::Contains("--resume"));
 
   // The same run without interruption.
-  const Result ref = run_fluidbed({"run", "tiny.json", "--out", "ref", "--set", "/contact/restitution=0.7", "--threads", "1"}, dir);
+  const Result ref =
+      run_fluidbed({"run", "tiny.json", "--out", "ref", "--set", "/contact/restitution=0.7", "--threads", "1"}, dir);
   REQUIRE(ref.rc == 0);
   const h5::File a = h5::File::open(run / "results.h5"), b = h5::File::open(dir / "ref" / "results.h5");
   for (const char* name : {"series/time", "series/mixing_entropy", "series/kinetic_energy", "series/bed_height",
@@ -409,7 +413,8 @@ TEST_CASE("compare: a sweep with a later /time/end runs its finished runs on, bi
              Catch::Contains("differs at /time/end (folder: 0.04, sweep: 0.02)"));
 
   // The same run without a stop at 0.02 s (a multiple of the checkpoint interval, 0.01 s).
-  const Result ref = run_fluidbed({"run", "tiny.json", "--out", "ref", "--set", "/time/end=0.04", "--threads", "1"}, dir);
+  const Result ref =
+      run_fluidbed({"run", "tiny.json", "--out", "ref", "--set", "/time/end=0.04", "--threads", "1"}, dir);
   REQUIRE(ref.rc == 0);
   CHECK(fluidbed::test::check_same_results(run / "results.h5", dir / "ref" / "results.h5").size() >= 15);
 }
@@ -417,12 +422,13 @@ TEST_CASE("compare: a sweep with a later /time/end runs its finished runs on, bi
 TEST_CASE("compare: a folder of another case is refused, a run stopped before its first checkpoint starts again") {
   const fs::path dir = folder("refuse");
   write_tiny_case(dir, 0.01);
-  write(dir / "sweep.json", R"({"name": "s", "groups": [{"cases": {"t": "tiny.json"}, "sweep": {"/contact/friction": [0.3, 0.4]}}]})");
+  write(dir / "sweep.json",
+        R"({"name": "s", "groups": [{"cases": {"t": "tiny.json"}, "sweep": {"/contact/friction": [0.3, 0.4]}}]})");
   REQUIRE(run_fluidbed({"compare", "sweep.json", "--threads", "1", "--no-plots"}, dir).rc == 0);
   const fs::path out = dir / "runs" / "s";
   // The same run name now stands for another case: the finished folder is left alone.
-  write(dir / "tiny.json", std::string(read_text_file(dir / "tiny.json")).replace(
-                               read_text_file(dir / "tiny.json").find("\"seed\": 3"), 9, "\"seed\": 4"));
+  write(dir / "tiny.json", std::string(read_text_file(dir / "tiny.json"))
+                               .replace(read_text_file(dir / "tiny.json").find("\"seed\": 3"), 9, "\"seed\": 4"));
   fs::remove_all(out / "runs" / "t_0.4");
   fs::create_directories(out / "runs" / "t_0.4");
   write(out / "runs" / "t_0.4" / "run.log", "killed while generating the bed\n");
@@ -439,7 +445,8 @@ TEST_CASE("compare: a folder of another case is refused, a run stopped before it
   CHECK(read_text_file(out / "runs" / "t_0.4.previous" / "run.log") == "killed while generating the bed\n");
 
   // --dry-run: what would happen, and the validity of each case; nothing runs.
-  write(dir / "dry.json", R"({"name": "s", "groups": [{"cases": {"t": "tiny.json"}, "sweep": {"/contact/friction": [0.4, -1]}}]})");
+  write(dir / "dry.json",
+        R"({"name": "s", "groups": [{"cases": {"t": "tiny.json"}, "sweep": {"/contact/friction": [0.4, -1]}}]})");
   const Result d = run_fluidbed({"compare", "dry.json", "--dry-run"}, dir);
   CHECK(d.rc == 2);
   CHECK_THAT(d.out, Catch::Contains("t_0.4  case t  U/U_mf -  skip (finished)"));
@@ -482,7 +489,8 @@ TEST_CASE("plots: compare makes its figures and the scripts read a results folde
         "#!/bin/sh\nexec /usr/bin/python3 -c \"import runpy, sys; sys.modules['matplotlib'] = None; "
         "sys.argv = sys.argv[1:]; runpy.run_path(sys.argv[0], run_name='__main__')\" \"$@\"\n");
   fs::permissions(dir / "no_mpl.sh", fs::perms::owner_all);
-  const Result n = run_fluidbed({"compare", "sweep.json", "--threads", "1"}, dir, "FLUIDBED_PYTHON=" + quote((dir / "no_mpl.sh").string()));
+  const Result n = run_fluidbed({"compare", "sweep.json", "--threads", "1"}, dir,
+                                "FLUIDBED_PYTHON=" + quote((dir / "no_mpl.sh").string()));
   CHECK(n.rc == 0);
   CHECK_THAT(n.err, Catch::Contains("plots skipped:"));
   CHECK_THAT(n.err, Catch::Contains("lacks matplotlib"));
@@ -533,16 +541,17 @@ TEST_CASE("plots: compare makes its figures and the scripts read a results folde
   const Result p = shell("/usr/bin/python3 " + quote(kPlots + "/plot_run.py") + " fluid_run", dir);
   INFO(p.err);
   CHECK(p.rc == 0);
-  for (const char* png : {"mixing_entropy.png", "side_view.png", "void_fraction.png"}) CHECK(is_png(res / "plots" / png));
+  for (const char* png : {"mixing_entropy.png", "side_view.png", "void_fraction.png"})
+    CHECK(is_png(res / "plots" / png));
   CHECK_THAT(p.out, Catch::Contains("void_fraction.png"));
 
   // The histogram itself: cells below z = 0.3 m, snapshots of the last half, fractions per bin.
-  const Result hist = shell("/usr/bin/python3 -c " +
-                                quote("import sys, json; sys.path.insert(0, '" + kPlots +
-                                      "'); import fluidbed_plots as fp; fp.require_packages(); "
-                                      "e, f, cells, n = fp.void_fraction_histogram(fp.Run('fluid_run'), 0.3); "
-                                      "print(json.dumps({'edges': list(e), 'f': list(f), 'cells': cells, 'n': n}))"),
-                            dir);
+  const Result hist = shell(
+      "/usr/bin/python3 -c " + quote("import sys, json; sys.path.insert(0, '" + kPlots +
+                                     "'); import fluidbed_plots as fp; fp.require_packages(); "
+                                     "e, f, cells, n = fp.void_fraction_histogram(fp.Run('fluid_run'), 0.3); "
+                                     "print(json.dumps({'edges': list(e), 'f': list(f), 'cells': cells, 'n': n}))"),
+      dir);
   INFO(hist.err);
   REQUIRE(hist.rc == 0);
   const json got = json::parse(hist.out);

@@ -43,7 +43,8 @@ inline std::filesystem::path write_lattice_bed(const std::filesystem::path& file
       for (int i = 0; i < 20; ++i) {
         s.id.push_back(static_cast<std::int64_t>(s.id.size()));
         s.colour.push_back(0);
-        s.position.push_back({1.5e-3 + 3e-3 * i + jitter(rng), 1.5e-3 + 3e-3 * j + jitter(rng), 1.5e-3 + 3e-3 * k + jitter(rng)});
+        s.position.push_back(
+            {1.5e-3 + 3e-3 * i + jitter(rng), 1.5e-3 + 3e-3 * j + jitter(rng), 1.5e-3 + 3e-3 * k + jitter(rng)});
         s.velocity.push_back({});
         s.omega.push_back({});
       }
@@ -67,7 +68,8 @@ inline std::filesystem::path small_bed_case(const std::filesystem::path& dir, st
     const std::size_t i = n % 9, j = (n / 9) % 9, k = n / 81;
     s.id.push_back(static_cast<std::int64_t>(n));
     s.colour.push_back(k % 2 == 0 ? 0 : 1);
-    s.position.push_back({0.006 + 0.006 * i + jitter(rng), 0.006 + 0.006 * j + jitter(rng), 0.003 + 0.006 * k + jitter(rng)});
+    s.position.push_back(
+        {0.006 + 0.006 * i + jitter(rng), 0.006 + 0.006 * j + jitter(rng), 0.003 + 0.006 * k + jitter(rng)});
     s.velocity.push_back({speed(rng), speed(rng), speed(rng)});
     s.omega.push_back({});
   }
@@ -77,7 +79,11 @@ inline std::filesystem::path small_bed_case(const std::filesystem::path& dir, st
       {"domain", {{"size", {0.06, 0.06, 0.45}}}},
       {"time", {{"end", end}, {"dem_step", 1e-5}, {"cfd_step", 1e-4}}},
       {"particles",
-       {{"count", count}, {"shape", "sphere"}, {"diameter", 5.3e-3}, {"density", 1442.0}, {"initial", {{"file", "bed.h5"}}}}},
+       {{"count", count},
+        {"shape", "sphere"},
+        {"diameter", 5.3e-3},
+        {"density", 1442.0},
+        {"initial", {{"file", "bed.h5"}}}}},
       {"fluid", {{"cells", {4, 4, 30}}, {"inlet", {{"u_mf", 1.58}, {"u_over_umf", u_over_umf}, {"ramp_time", 0.05}}}}},
       {"hydrodynamics", {{"drag", {{"model", "hoelzer_sommerfeld"}, {"params", {{"voidage", "di_felice"}}}}}}},
       {"output", {{"snapshot_interval", 0.02}, {"series_interval", 0.002}, {"checkpoint_interval", 0.02}}}};

@@ -60,7 +60,8 @@ struct Outputs {
 
 Outputs evaluate(const ClosureEvaluation& ev, const Inputs& in, int threads) {
   const std::size_t n = in.store.size();
-  Outputs o{std::vector<double>(n, -1.0), std::vector<Vec3>(n, Vec3{-1, -1, -1}), std::vector<Vec3>(n, Vec3{-1, -1, -1})};
+  Outputs o{std::vector<double>(n, -1.0), std::vector<Vec3>(n, Vec3{-1, -1, -1}),
+            std::vector<Vec3>(n, Vec3{-1, -1, -1})};
   omp_set_num_threads(threads);
   ev.evaluate(in.store, in.fluid_velocity, in.fluid_fraction, o.beta, o.lift, o.torque);
   omp_set_num_threads(1);
@@ -91,8 +92,9 @@ TEST_CASE("closure evaluation: chunked batches give what the models give, for an
     slip[3 * i] = w.x, slip[3 * i + 1] = w.y, slip[3 * i + 2] = w.z;
   }
   auto batch = [&](std::size_t begin, std::size_t count) {
-    return fluidbed_batch{count, 1.2, 1.568e-5, &slip[3 * begin], 3, &in.store.axis[begin].x, 3,
-                          &in.fluid_fraction[begin], 1, nullptr, 0};
+    return fluidbed_batch{
+        count, 1.2,     1.568e-5, &slip[3 * begin], 3, &in.store.axis[begin].x, 3, &in.fluid_fraction[begin],
+        1,     nullptr, 0};
   };
   std::vector<double> beta(n);
   std::vector<Vec3> lift(n), torque(n);

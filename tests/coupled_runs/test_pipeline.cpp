@@ -65,7 +65,8 @@ pipeline::StageFactory coupling_with_crash(std::int64_t at) {
 
 }  // namespace
 
-TEST_CASE("pipeline: the stages follow the case, drag only has no lift deposition or evaluation, spheres have no axis") {
+TEST_CASE(
+    "pipeline: the stages follow the case, drag only has no lift deposition or evaluation, spheres have no axis") {
   log::init("warn");
   const fs::path mema = fs::path(FLUIDBED_SOURCE_DIR) / "cases" / "mema2020";
   const Shape rod{ShapeKind::spherocylinder, 3e-3, 12e-3}, sphere{ShapeKind::sphere, 5.3e-3, 5.3e-3};
@@ -156,8 +157,8 @@ TEST_CASE("pipeline: a coupled run writes the fluid, the coupling series and the
   CHECK(s["closure_validity"]["voidage"]["model"] == "di_felice");
   h5::File f = h5::File::open(dir / "out" / "results.h5");
   for (const char* name : {"pressure_drop", "pressure_drop_bottom_row", "pcg_iterations", "mass_balance_error",
-                           "clipped_volume", "drag_force", "lift_force", "hydro_torque", "drag_leak", "gas_exchange_force",
-                           "wall_time_fluid", "wall_time_closures", "bed_height"}) {
+                           "clipped_volume", "drag_force", "lift_force", "hydro_torque", "drag_leak",
+                           "gas_exchange_force", "wall_time_fluid", "wall_time_closures", "bed_height"}) {
     INFO(name);
     CHECK(f.contains(std::string("series/") + name));
   }
@@ -175,15 +176,17 @@ TEST_CASE("pipeline: a closure evaluated outside its fitted range is named in th
   // The AR-4 multi-particle drag on spheres, allowed explicitly: a fit used off its shape counts
   // every evaluation as outside its range.
   const fs::path case_file = small_bed_case(dir, 243, 0.01);
-  const Json s = run_coupled(case_file, dir / "mp",
-                             {"/hydrodynamics/drag={\"model\":\"sanjeevi_padding_mp\",\"params\":{\"allow_any_shape\":true}}"});
+  const Json s =
+      run_coupled(case_file, dir / "mp",
+                  {"/hydrodynamics/drag={\"model\":\"sanjeevi_padding_mp\",\"params\":{\"allow_any_shape\":true}}"});
   REQUIRE(s["status"] == "finished");
   const Json& drag = s["closure_validity"]["drag"];
   REQUIRE(drag["outside_validity"].get<std::uint64_t>() > 0);
   char pct[32];
   std::snprintf(pct, sizeof pct, "%.1f", 100.0 * drag["outside_fraction"].get<double>());
   const std::string line = std::string("warning: closure validity: drag sanjeevi_padding_mp: ") + pct + " % of " +
-                           std::to_string(drag["evaluated"].get<std::uint64_t>()) + " evaluations outside its fitted range";
+                           std::to_string(drag["evaluated"].get<std::uint64_t>()) +
+                           " evaluations outside its fitted range";
   CHECK(read_text_file(dir / "mp" / "run.log").find(line) != std::string::npos);
 
   // The AR-1 drag in its range all along: no such line.
@@ -252,8 +255,8 @@ TEST_CASE("pipeline: a coupled run that crashes after a checkpoint resumes to th
   const auto na = check_same_results(dir / "whole" / "results.h5", dir / "crashed" / "results.h5");
   CHECK(std::find(na.begin(), na.end(), "fluid/pressure") != na.end());
   const Json sa = Json::parse(read_text_file(dir / "whole" / "summary.json"));
-  for (const char* key : {"mean_pressure_drop_pa", "closure_validity", "hydrodynamic_totals_n", "clipped_volume_total_m3",
-                          "pcg_iterations_max", "drag_leak_n"}) {
+  for (const char* key : {"mean_pressure_drop_pa", "closure_validity", "hydrodynamic_totals_n",
+                          "clipped_volume_total_m3", "pcg_iterations_max", "drag_leak_n"}) {
     INFO(key);
     CHECK(r.summary[key] == sa[key]);
   }

@@ -82,8 +82,8 @@ TEST_CASE("verification: one sphere settles at the terminal velocity of its drag
   // The sphere did settle: it falls against the 0.98 U_t upflow at about 0.02 U_t.
   CHECK(s["terminal_velocity_particle_velocity_m_s"].get<double>() < -0.2);
   // Its own disturbance of the gas is small on these coarse cells.
-  CHECK(std::abs(s["terminal_velocity_slip_at_particle_m_s"].get<double>() / s["terminal_velocity_m_s"].get<double>() - 1.0) <
-        1e-3);
+  CHECK(std::abs(s["terminal_velocity_slip_at_particle_m_s"].get<double>() / s["terminal_velocity_m_s"].get<double>() -
+                 1.0) < 1e-3);
 }
 
 TEST_CASE("verification: a fixed jittered lattice bed with gidaspow drag gives the Ergun pressure drop") {
@@ -96,7 +96,11 @@ TEST_CASE("verification: a fixed jittered lattice bed with gidaspow drag gives t
       {"domain", {{"size", {0.06, 0.06, 0.24}}}},
       {"time", {{"end", 0.12}}},
       {"particles",
-       {{"count", count}, {"shape", "sphere"}, {"diameter", 3e-3}, {"density", 1442.0}, {"frozen", true},
+       {{"count", count},
+        {"shape", "sphere"},
+        {"diameter", 3e-3},
+        {"density", 1442.0},
+        {"frozen", true},
         {"initial", {{"file", "bed.h5"}}}}},
       {"fluid", {{"cells", {4, 4, 16}}, {"inlet", {{"u_mf", 1.0}, {"u_over_umf", 1.0}, {"ramp_time", 0.02}}}}},
       {"hydrodynamics", {{"drag", {{"model", "gidaspow"}}}}},
@@ -133,7 +137,8 @@ TEST_CASE("verification: a fixed jittered lattice bed with gidaspow drag gives t
     const double rows = 0.09 / 0.015;
     CHECK(leak > 0.0);
     CHECK(leak <= drag * delta / rows);
-    for (int a = 0; a < 2; ++a) CHECK(std::abs(s["drag_leak_n"][a].get<double>()) <= 1e-4 * drag);  // no mean sideways flow
+    for (int a = 0; a < 2; ++a)
+      CHECK(std::abs(s["drag_leak_n"][a].get<double>()) <= 1e-4 * drag);  // no mean sideways flow
   }
 }
 

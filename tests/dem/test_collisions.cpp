@@ -90,10 +90,12 @@ TEST_CASE("restitution of head-on collisions within 1 % of e = 0.43", "[dem][col
   SECTION("sphere-sphere") {
     auto p = head_on(ar1(), {}, {}, 0, 0, Vec3{0, 1, 0});
     const double tc = contact_duration(p.params, p.store, "sphere-sphere");
-    record("e sphere-sphere, 100 steps/contact", measured_pair_restitution(p, tc / 100.0, Vec3{0, 1, 0}), "expected 0.43");
+    record("e sphere-sphere, 100 steps/contact", measured_pair_restitution(p, tc / 100.0, Vec3{0, 1, 0}),
+           "expected 0.43");
     record("e sphere-sphere, dt = 1e-5 s", measured_pair_restitution(p, 1e-5, Vec3{0, 1, 0}), "19.9 steps/contact");
     for (double gap : onset_gaps(tc / 200.0, 2.0)) {
-      const double fine = measured_pair_restitution(head_on(ar1(), {}, {}, 0, 0, Vec3{0, 1, 0}, gap), tc / 200.0, Vec3{0, 1, 0});
+      const double fine =
+          measured_pair_restitution(head_on(ar1(), {}, {}, 0, 0, Vec3{0, 1, 0}, gap), tc / 200.0, Vec3{0, 1, 0});
       record("e sphere-sphere, 200 steps/contact", fine, "expected 0.43");
       CHECK(fine == Approx(e).epsilon(0.01));
     }
@@ -156,8 +158,8 @@ TEST_CASE("rod impacts: flat on a wall (two caps), end-on, and tip impacts", "[d
       CHECK(wall == Approx(0.43).epsilon(0.01));
     }
     auto pair = head_on(ar4(), {0, 1, 0}, {0, 1, 0}, 0, 0, Vec3{0, 1, 0});
-    record("e rod-rod end-on (collinear), 100 steps/contact", measured_pair_restitution(pair, tp / 100.0, Vec3{0, 1, 0}),
-           "no lever arm: 0.43");
+    record("e rod-rod end-on (collinear), 100 steps/contact",
+           measured_pair_restitution(pair, tp / 100.0, Vec3{0, 1, 0}), "no lever arm: 0.43");
     record("e rod-rod end-on, dt = 1e-5 s", measured_pair_restitution(pair, 1e-5, Vec3{0, 1, 0}), "production");
     for (double gap : onset_gaps(tp / 200.0, 2.0)) {
       const double rr = measured_pair_restitution(head_on(ar4(), {0, 1, 0}, {0, 1, 0}, 0, 0, Vec3{0, 1, 0}, gap),
@@ -178,13 +180,15 @@ TEST_CASE("rod impacts: flat on a wall (two caps), end-on, and tip impacts", "[d
       for (double dt : {tc / 100.0, 1e-5}) {
         const double e_eff = measured_wall_restitution(ar4(), {std::cos(th), 0, std::sin(th)}, dt, &energy);
         char what[96];
-        std::snprintf(what, sizeof what, "e_eff rod tip on floor %g deg, %s", angle_deg, dt == 1e-5 ? "dt 1e-5" : "100 steps");
+        std::snprintf(what, sizeof what, "e_eff rod tip on floor %g deg, %s", angle_deg,
+                      dt == 1e-5 ? "dt 1e-5" : "100 steps");
         record(what, e_eff, "centre-of-mass v_z after / before");
         CHECK(energy < 1.0);
         CHECK(energy > 0.0);
       }
     }
-    auto pair = head_on(ar4(), {0, 1, 0}, {1, 0, 0}, 0, 4e-3, Vec3{0, 1, 0});  // tip of a onto the side of b, off-centre
+    auto pair =
+        head_on(ar4(), {0, 1, 0}, {1, 0, 0}, 0, 4e-3, Vec3{0, 1, 0});  // tip of a onto the side of b, off-centre
     const double ke0 = 0.5 * s.mass * 2.0;
     const double tip = measured_pair_restitution(pair, contact_duration(p, s, "rod tip-tip") / 100.0, Vec3{0, 1, 0});
     record("e_eff rod tip onto rod side, off-centre 4 mm", tip, "centre-of-mass approach velocity ratio");

@@ -51,8 +51,9 @@ bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 bool identical(const ParticleStore& a, const ParticleStore& b) {
   return a.id == b.id && same_bits(a.position, b.position) && same_bits(a.velocity, b.velocity) &&
-         same_bits(a.omega, b.omega) && same_bits(a.axis, b.axis) && same_bits(a.angular_momentum, b.angular_momentum) &&
-         same_bits(a.force, b.force) && same_bits(a.torque, b.torque);
+         same_bits(a.omega, b.omega) && same_bits(a.axis, b.axis) &&
+         same_bits(a.angular_momentum, b.angular_momentum) && same_bits(a.force, b.force) &&
+         same_bits(a.torque, b.torque);
 }
 
 }  // namespace
@@ -300,5 +301,6 @@ TEST_CASE("parameters and particles are read from a case, with errors that name 
   CHECK_THROWS_WITH(case_from_json(bad), Catch::Contains("/particles/length"));
   bad = c;
   bad["particles"]["initial"]["list"][0]["axis"] = {0, 0, 0};
-  CHECK_THROWS_WITH(store_from_case(case_from_json(bad)), Catch::Contains("/particles/initial/list/0/axis: must be a non-zero vector"));
+  CHECK_THROWS_WITH(store_from_case(case_from_json(bad)),
+                    Catch::Contains("/particles/initial/list/0/axis: must be a non-zero vector"));
 }

@@ -9,7 +9,8 @@ namespace fluidbed::test {
 
 inline std::filesystem::path scratch(const std::string& name) {
   struct Folder {
-    std::filesystem::path path = std::filesystem::temp_directory_path() / ("fluidbed_test_" + std::to_string(::getpid()));
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("fluidbed_test_" + std::to_string(::getpid()));
     ~Folder() {
       std::error_code ignored;
       std::filesystem::remove_all(path, ignored);

@@ -14,7 +14,6 @@ using namespace fluidbed;
 using fluidbed::test::scratch;
 namespace fs = std::filesystem;
 
-
 TEST_CASE("hdf5: attributes round trip") {
   const fs::path path = scratch("attrs.h5");
   {
@@ -39,7 +38,7 @@ TEST_CASE("hdf5: attributes round trip") {
   CHECK(f.has_group("a/b"));
   CHECK(f.open_group("a").open_group("b").string_attribute("units_note") == "m");
   CHECK_THROWS_AS(f.string_attribute("missing"), InputError);
-  CHECK_THROWS_AS(f.int_attribute("x"), InputError);  // a double is not an integer
+  CHECK_THROWS_AS(f.int_attribute("x"), InputError);     // a double is not an integer
   CHECK_THROWS_AS(f.double_attribute("v"), InputError);  // three numbers, not one
   fs::remove(path);
 }
@@ -136,9 +135,7 @@ TEST_CASE("hdf5: extendible T x N x 3, T x N and T datasets grow, read back by r
 TEST_CASE("hdf5: errors name the file and the object") {
   const fs::path path = scratch("errors.h5");
   CHECK_THROWS_WITH(h5::File::open(scratch("nope.h5")), Catch::Contains("nope.h5: no such file"));
-  {
-    std::ofstream(path) << "not hdf5\n";
-  }
+  { std::ofstream(path) << "not hdf5\n"; }
   CHECK_FALSE(h5::is_hdf5(path));
   CHECK_THROWS_WITH(h5::File::open(path), Catch::Contains("errors.h5: not an HDF5 file"));
   {

@@ -53,8 +53,10 @@ ParticleStore rod_store(std::size_t n, unsigned seed) {
 
 void collect_datasets(const h5::Group& g, const std::string& prefix, std::vector<std::string>& out) {
   for (const auto& name : g.children()) {
-    if (g.has_group(name)) collect_datasets(g.open_group(name), prefix + name + "/", out);
-    else out.push_back(prefix + name);
+    if (g.has_group(name))
+      collect_datasets(g.open_group(name), prefix + name + "/", out);
+    else
+      out.push_back(prefix + name);
   }
 }
 
@@ -235,7 +237,8 @@ TEST_CASE("sha256: FIPS 180-4 test vectors") {
   CHECK(io::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   CHECK(io::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
         "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  CHECK(io::sha256_hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  CHECK(io::sha256_hex(std::string(1000000, 'a')) ==
+        "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   const fs::path file = scratch("hash.bin");
   std::string bytes;
   for (int i = 0; i < 200000; ++i) bytes += static_cast<char>(i * 31 % 251);
@@ -253,8 +256,9 @@ TEST_CASE("manifest: the keys docs/design.md §5 asks for") {
   in.seed = 42;
   in.plugin_files = {plugin};
   const nlohmann::json m = io::make_manifest(in);
-  for (const char* key : {"fluidbed_version", "git_commit", "git_dirty", "compiler", "build_type", "arch", "hdf5_version",
-                          "plugins", "threads", "seed", "host", "start_time", "command_line", "case_file", "resumes"})
+  for (const char* key :
+       {"fluidbed_version", "git_commit", "git_dirty", "compiler", "build_type", "arch", "hdf5_version", "plugins",
+        "threads", "seed", "host", "start_time", "command_line", "case_file", "resumes"})
     CHECK(m.contains(key));
   CHECK(m["threads"] == 2);
   CHECK(m["seed"] == 42);

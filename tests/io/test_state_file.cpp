@@ -147,15 +147,14 @@ TEST_CASE("state file: invalid content is an InputError naming the file and fiel
   SECTION("non-finite position") {
     s.position[4].y = std::nan("");
     io::write_particle_state(path, s);
-    CHECK_THROWS_WITH(io::read_particle_state(path), Catch::Contains("/particles/position: not finite for particle id"));
+    CHECK_THROWS_WITH(io::read_particle_state(path),
+                      Catch::Contains("/particles/position: not finite for particle id"));
   }
   SECTION("not a particle-state file") {
     h5::write_atomically(path, [](h5::File& f) { f.create_group("particles"); });
     CHECK_THROWS_WITH(io::read_particle_state(path), Catch::Contains("not a fluidbed particle-state file"));
   }
-  SECTION("missing file") {
-    CHECK_THROWS_AS(io::read_particle_state(scratch("missing.h5")), InputError);
-  }
+  SECTION("missing file") { CHECK_THROWS_AS(io::read_particle_state(scratch("missing.h5")), InputError); }
   fs::remove(path);
 }
 

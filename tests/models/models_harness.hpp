@@ -51,7 +51,7 @@ struct Particles {
   }
   std::size_t size() const { return fluid_fraction.size(); }
   fluidbed_batch batch(bool with_axis = true) const {
-    return {size(), rho, mu, slip.data(), 3, with_axis ? axis.data() : nullptr, 3, fluid_fraction.data(), 1,
+    return {size(),          rho, mu, slip.data(), 3, with_axis ? axis.data() : nullptr, 3, fluid_fraction.data(), 1,
             reynolds.data(), 1};
   }
 };
@@ -96,8 +96,8 @@ inline Outputs run(const ModelInfo& info, const json& params, const fluidbed_sha
   o.width = info.family == Family::voidage ? 1 : 3;
   o.value.assign(p.size() * o.width, -1.0);
   o.reynolds.assign(p.size(), -1.0);
-  fluidbed_result res{o.value.data(), static_cast<std::size_t>(o.width), info.family == Family::voidage ? nullptr : o.reynolds.data(),
-                      1, 0};
+  fluidbed_result res{o.value.data(), static_cast<std::size_t>(o.width),
+                      info.family == Family::voidage ? nullptr : o.reynolds.data(), 1, 0};
   instance->evaluate(b, res);
   o.outside_validity = res.outside_validity;
   return o;

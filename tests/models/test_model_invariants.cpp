@@ -112,11 +112,11 @@ void vector_directions(const ModelInfo& m) {
     INFO("particle " << i);
     REQUIRE(norm3(v) > 0.0);
     if (lift) {
-      CHECK(std::fabs(dot3(v, w)) <= 1e-12 * scale);                 // lift normal to the slip
-      CHECK(std::fabs(dot3(v, n)) <= 1e-12 * norm3(v) * norm3(n));   // in the (u, w) plane
+      CHECK(std::fabs(dot3(v, w)) <= 1e-12 * scale);                // lift normal to the slip
+      CHECK(std::fabs(dot3(v, n)) <= 1e-12 * norm3(v) * norm3(n));  // in the (u, w) plane
     } else {
-      CHECK(std::fabs(dot3(v, w)) <= 1e-12 * scale);                 // torque normal to the slip
-      CHECK(std::fabs(dot3(v, u)) <= 1e-12 * norm3(v) * norm3(u));   // and to the axis
+      CHECK(std::fabs(dot3(v, w)) <= 1e-12 * scale);                // torque normal to the slip
+      CHECK(std::fabs(dot3(v, u)) <= 1e-12 * norm3(v) * norm3(u));  // and to the axis
     }
   }
   // sense check of docs/closures.md §6: slip +x, axis tilted towards +y: lift along -y, torque along +z
@@ -154,7 +154,8 @@ void degenerate_angles_and_continuity(const ModelInfo& m) {
 
 void voidage_unity_at_no_solids(const ModelInfo& m) {
   Particles p;
-  for (double re : {0.0, 1e-6, 0.01, 1.0, 31.6, 1e3, 1e4, 1e7}) p.add({0, 0, 0}, {1, 0, 0}, 1.0), p.reynolds.back() = re;
+  for (double re : {0.0, 1e-6, 0.01, 1.0, 31.6, 1e3, 1e4, 1e7})
+    p.add({0, 0, 0}, {1, 0, 0}, 1.0), p.reynolds.back() = re;
   const Outputs o = run(m, json::object(), kSphere, p);
   for (double f : o.value) CHECK(f == 1.0);
 }
@@ -199,7 +200,7 @@ void hs_sphere_limit(const ModelInfo& m) {
     }
     const json params = {{"voidage", "none"}, {"reynolds", basis}};
     const Outputs with_axis = run(m, params, kSphere, p);
-    const Outputs no_axis = run(m, params, kSphere, p, false);  // a sphere needs no axis
+    const Outputs no_axis = run(m, params, kSphere, p, false);                // a sphere needs no axis
     const fluidbed_shape rod_as_sphere{FLUIDBED_SHAPE_SPHEROCYLINDER, d, d};  // L = d: a sphere, Phi = 1 exactly
     const Outputs rod = run(m, params, rod_as_sphere, p);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -227,7 +228,8 @@ void composition_with_voidage(const ModelInfo& m) {
   }
   // the two Reynolds bases coincide at eps_f = 1
   const Particles dilute = at_angle(speed_for(20.0, shape), 0.4, 1.0);
-  CHECK(run(m, {{"reynolds", "superficial"}}, shape, dilute).at(0) == run(m, {{"reynolds", "interstitial"}}, shape, dilute).at(0));
+  CHECK(run(m, {{"reynolds", "superficial"}}, shape, dilute).at(0) ==
+        run(m, {{"reynolds", "interstitial"}}, shape, dilute).at(0));
 }
 
 void sp_sin2_interpolation(const ModelInfo& m) {
@@ -247,7 +249,8 @@ void mp_drag_dilute_limit(const ModelInfo& m) {
   for (const char* basis : {"superficial", "interstitial"}) {
     Particles p;
     for (double re : {0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 1e4})
-      for (double phi : {0.0, 0.4, pi / 4, 1.2, pi / 2}) p.add({speed_for(re, kAr4), 0, 0}, {std::cos(phi), std::sin(phi), 0}, 1.0);
+      for (double phi : {0.0, 0.4, pi / 4, 1.2, pi / 2})
+        p.add({speed_for(re, kAr4), 0, 0}, {std::cos(phi), std::sin(phi), 0}, 1.0);
     const Outputs mp = run(m, {{"reynolds", basis}}, kAr4, p);
     const Outputs spo = run(sp, {{"reynolds", basis}, {"voidage", "none"}}, kAr4, p);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -260,7 +263,8 @@ void mp_drag_dilute_limit(const ModelInfo& m) {
   CHECK(run(m, json::object(), kAr4, at_angle(speed_for(100, kAr4) / 0.4, 0.3, 0.4)).outside_validity == 1u);
   CHECK(run(m, json::object(), kAr4, at_angle(speed_for(3000, kAr4) / 0.7, 0.3, 0.7)).outside_validity == 1u);
   // crowding raises the drag
-  CHECK(run(m, json::object(), kAr4, at_angle(1.0, 0.3, 0.5)).at(0) > run(m, json::object(), kAr4, at_angle(1.0, 0.3, 1.0)).at(0));
+  CHECK(run(m, json::object(), kAr4, at_angle(1.0, 0.3, 0.5)).at(0) >
+        run(m, json::object(), kAr4, at_angle(1.0, 0.3, 1.0)).at(0));
 }
 
 double printed_f_isol(double re, const cl::SanjeeviCoefficients& k) {
@@ -320,7 +324,8 @@ void zastawny_coefficient_through_plugin(const ModelInfo& m) {
     for (double phi : {0.2, pi / 4, 1.3}) {
       const double s = speed_for(re, kAr4);
       const Outputs o = run(m, json::object(), kAr4, at_angle(s, phi, 0.5));  // interstitial default: eps_f unused
-      const double reference = lift ? 0.5 * kRho * pi / 4 * dv * dv * s * s : 0.5 * kRho * pi / 8 * dv * dv * dv * s * s;
+      const double reference =
+          lift ? 0.5 * kRho * pi / 4 * dv * dv * s * s : 0.5 * kRho * pi / 8 * dv * dv * dv * s * s;
       INFO("Re " << re << " phi " << phi);
       CHECK(norm3(o.vec(0)) / reference == Approx(cl::zastawny_coefficient(re, phi, k)).epsilon(1e-12));
     }
@@ -328,8 +333,10 @@ void zastawny_coefficient_through_plugin(const ModelInfo& m) {
   if (!lift) {  // docs/closures.md §5: 0.948 / 0.879 at Re 300 / 1000, 45 deg
     const double ref = 0.5 * kRho * pi / 8 * dv * dv * dv;
     const double s300 = speed_for(300, kAr4), s1000 = speed_for(1000, kAr4);
-    CHECK(norm3(run(m, json::object(), kAr4, at_angle(s300, pi / 4, 1)).vec(0)) / (ref * s300 * s300) == Approx(0.948).margin(5e-4));
-    CHECK(norm3(run(m, json::object(), kAr4, at_angle(s1000, pi / 4, 1)).vec(0)) / (ref * s1000 * s1000) == Approx(0.879).margin(5e-4));
+    CHECK(norm3(run(m, json::object(), kAr4, at_angle(s300, pi / 4, 1)).vec(0)) / (ref * s300 * s300) ==
+          Approx(0.948).margin(5e-4));
+    CHECK(norm3(run(m, json::object(), kAr4, at_angle(s1000, pi / 4, 1)).vec(0)) / (ref * s1000 * s1000) ==
+          Approx(0.879).margin(5e-4));
   }
   // the superficial option uses eps_f |w| in Re only
   const double s = speed_for(100, kAr4);
@@ -371,7 +378,9 @@ void gidaspow_ergun_and_jump(const ModelInfo& m) {
   const double wy75 = run(m, {{"switch_fluid_fraction", 0.7}}, kSphere, at_angle(w, 0, eps)).at(0);
   const double er75 = run(m, json::object(), kSphere, at_angle(w, 0, eps)).at(0);
   CHECK(er75 == Approx(vp * (150 * (1 - eps) * kMu / (eps * d * d) + 1.75 * kRho * w / d)).epsilon(1e-12));
-  CHECK(wy75 == Approx(vp * 0.75 * 24 / re * (1 + 0.15 * std::pow(re, 0.687)) * eps * kRho * w * std::pow(eps, -2.65) / d).epsilon(1e-12));
+  CHECK(wy75 ==
+        Approx(vp * 0.75 * 24 / re * (1 + 0.15 * std::pow(re, 0.687)) * eps * kRho * w * std::pow(eps, -2.65) / d)
+            .epsilon(1e-12));
   // eps_s -> 0 stays finite
   const Outputs empty = run(m, json::object(), kSphere, at_angle(w, 0, 1.0));
   CHECK(std::isfinite(empty.at(0)));
@@ -386,7 +395,7 @@ void di_felice_specific(const ModelInfo& m) {
   const double res[] = {0.0, 1e-3, 0.01, 1.0, std::pow(10.0, 1.5), 1e4, 1e5};
   for (double re : res) p.add({0, 0, 0}, {1, 0, 0}, 0.5), p.reynolds.back() = re;
   const Outputs o = run(m, json::object(), kSphere, p);
-  CHECK(o.at(0) == Approx(std::pow(0.5, -1.7)).epsilon(1e-14));  // Re = 0: chi = 3.7
+  CHECK(o.at(0) == Approx(std::pow(0.5, -1.7)).epsilon(1e-14));      // Re = 0: chi = 3.7
   CHECK(o.at(4) == Approx(std::pow(0.5, 2 - 3.05)).epsilon(1e-14));  // the minimum of chi, at Re = 10^1.5
   for (std::size_t i = 0; i < p.size(); ++i) CHECK(o.at(i) >= std::pow(0.5, 2 - 3.05) * (1 - 1e-14));
   CHECK(o.outside_validity == 2u);  // 1e-3 and 1e5 (Re = 0 is not counted)
@@ -411,7 +420,8 @@ const std::map<std::pair<Family, std::string>, std::vector<std::pair<const char*
     {{Family::lift, "zastawny"}, {{"C_L through the plugin", zastawny_coefficient_through_plugin}}},
     {{Family::lift, "sanjeevi_padding_mp"}, {{"dilute limit of §9", mp_lift_dilute_limit}}},
     {{Family::torque, "zastawny"}, {{"C_T through the plugin", zastawny_coefficient_through_plugin}}},
-    {{Family::torque, "sanjeevi_padding_mp"}, {{"dilute limit T_p,isol sin cos, = Zastawny at 45 deg", mp_torque_dilute_limit}}},
+    {{Family::torque, "sanjeevi_padding_mp"},
+     {{"dilute limit T_p,isol sin cos, = Zastawny at 45 deg", mp_torque_dilute_limit}}},
     {{Family::voidage, "di_felice"}, {{"chi limits and minimum", di_felice_specific}}},
     {{Family::voidage, "none"}, {{"f = 1", none_specific}}},
 };
@@ -420,8 +430,9 @@ const std::map<std::pair<Family, std::string>, std::vector<std::pair<const char*
 
 TEST_CASE("models: every registered model has invariant coverage", "[models][invariants]") {
   for (const ModelInfo* m : standard_registry().models()) {
-    INFO(to_string(m->family) << " model '" << m->name << "' (" << m->origin
-                              << ") has no invariant coverage: add it to kSpecific in tests/models/test_model_invariants.cpp");
+    INFO(to_string(m->family)
+         << " model '" << m->name << "' (" << m->origin
+         << ") has no invariant coverage: add it to kSpecific in tests/models/test_model_invariants.cpp");
     CHECK(kSpecific.count({m->family, m->name}) == 1);
     CHECK_FALSE(generic(m->family).empty());
   }

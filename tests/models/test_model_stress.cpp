@@ -32,7 +32,8 @@ bool all_finite(const Outputs& o) {
 bool is_ar4_fit(const ModelInfo& m) { return m.validity.find("AR-4") != std::string::npos; }
 
 //! The model's error message for `p`, or "" when it evaluates.
-std::string error_of(const ModelInfo& m, const Particles& p, const fluidbed_shape& shape, const json& params = json::object()) {
+std::string error_of(const ModelInfo& m, const Particles& p, const fluidbed_shape& shape,
+                     const json& params = json::object()) {
   try {
     run(m, params, shape, p);
   } catch (const RunError& e) {
@@ -59,11 +60,11 @@ TEST_CASE("models: stress states give finite outputs, never NaN", "[models][stre
       for (int e = -12; e <= 7; ++e) {  // Re 1e-12 .. 1e7 (interstitial)
         const double speed = std::pow(10.0, e) * p.mu / (p.rho * dv);
         for (double eps : {0.3, 0.45, 0.7, 1.0}) {
-          p.add({speed, 0, 0}, {1, 0, 0}, eps);                                   // exactly parallel
-          p.add({speed, 0, 0}, {0, 1, 0}, eps);                                   // exactly perpendicular
-          p.add({speed, 0, 0}, {-1, 0, 0}, eps);                                  // anti-parallel
-          p.add({0, speed, 0}, {std::cos(0.4), std::sin(0.4), 0}, eps);           // generic
-          p.add({speed * 0.6, 0, -speed * 0.8}, {0, 0, 1}, eps);                  // generic, 3D
+          p.add({speed, 0, 0}, {1, 0, 0}, eps);                          // exactly parallel
+          p.add({speed, 0, 0}, {0, 1, 0}, eps);                          // exactly perpendicular
+          p.add({speed, 0, 0}, {-1, 0, 0}, eps);                         // anti-parallel
+          p.add({0, speed, 0}, {std::cos(0.4), std::sin(0.4), 0}, eps);  // generic
+          p.add({speed * 0.6, 0, -speed * 0.8}, {0, 0, 1}, eps);         // generic, 3D
           p.reynolds.back() = std::pow(10.0, e);
         }
       }
@@ -78,7 +79,8 @@ TEST_CASE("models: stress states give finite outputs, never NaN", "[models][stre
       }
       // every Reynolds basis the model offers
       if (m->param("reynolds")) {
-        for (const char* basis : {"superficial", "interstitial"}) CHECK(all_finite(run(*m, {{"reynolds", basis}}, shape, p)));
+        for (const char* basis : {"superficial", "interstitial"})
+          CHECK(all_finite(run(*m, {{"reynolds", basis}}, shape, p)));
       }
     }
   }
@@ -213,9 +215,12 @@ TEST_CASE("models: the AR-4 fits refuse other shapes unless asked", "[models][sh
       CHECK_NOTHROW(r.create(*m, resolve(*m, {{"allow_any_shape", true}}), kAr2, "x"));
       CHECK_NOTHROW(r.create(*m, resolve(*m, {{"allow_any_shape", true}}), kSphere, "x"));
       json override;
-      if (m->family == Family::torque && m->name == "sanjeevi_padding_mp") override = {{"a", 0.8}};
-      else if (m->name == "zastawny") override = {{m->family == Family::lift ? "b1" : "c1", 1.0}};
-      else override = {{"phi90", {{"a1", 30.0}}}};
+      if (m->family == Family::torque && m->name == "sanjeevi_padding_mp")
+        override = {{"a", 0.8}};
+      else if (m->name == "zastawny")
+        override = {{m->family == Family::lift ? "b1" : "c1", 1.0}};
+      else
+        override = {{"phi90", {{"a1", 30.0}}}};
       CHECK_NOTHROW(r.create(*m, resolve(*m, {{"coefficients", override}}), kAr2, "x"));
       // on another shape every particle counts as outside the fit's validity
       const Outputs o = run(*m, {{"allow_any_shape", true}}, kAr2, eleven_good());
@@ -265,7 +270,8 @@ TEST_CASE("models: parameter errors say what is wrong and the valid choices", "[
   // overridden e_90 / f_90 (the [?] of docs/closures.md §4) change the drag
   const Particles p = eleven_good();
   const Outputs base = run(model(Family::drag, "sanjeevi_padding_mp"), json::object(), kAr4, p);
-  const Outputs other = run(model(Family::drag, "sanjeevi_padding_mp"), {{"coefficients", {{"phi90", {{"e", 1.5}, {"f", 8.0}}}}}}, kAr4, p);
+  const Outputs other = run(model(Family::drag, "sanjeevi_padding_mp"),
+                            {{"coefficients", {{"phi90", {{"e", 1.5}, {"f", 8.0}}}}}}, kAr4, p);
   CHECK(other.at(0) < base.at(0));
 }
 
@@ -276,7 +282,8 @@ TEST_CASE("models: any strides give the same results as the particle store's lay
       const fluidbed_shape shape = natural_shape(*m);
       const Particles p = [] {
         Particles q;
-        for (int i = 0; i < 13; ++i) q.add({0.3 + 0.2 * i, -0.1 * i, 0.05}, {std::cos(0.2 * i), std::sin(0.2 * i), 0.0}, 0.4 + 0.045 * i);
+        for (int i = 0; i < 13; ++i)
+          q.add({0.3 + 0.2 * i, -0.1 * i, 0.05}, {std::cos(0.2 * i), std::sin(0.2 * i), 0.0}, 0.4 + 0.045 * i);
         return q;
       }();
       const Outputs packed = run(*m, json::object(), shape, p);

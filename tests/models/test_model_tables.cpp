@@ -43,7 +43,8 @@ void check_outputs(const ReferenceTable& t, const ModelInfo& m, const std::vecto
     } else if (m.family == Family::drag) {
       CHECK(close(o.reynolds[i], e.at("re").get<double>(), t.rtol, t.atol));
       CHECK(close(o.at(i), e.at("beta").get<double>(), t.rtol, t.atol));
-      if (e.contains("beta_isolated")) CHECK(close(o.beta_isolated[i], e.at("beta_isolated").get<double>(), t.rtol, t.atol));
+      if (e.contains("beta_isolated"))
+        CHECK(close(o.beta_isolated[i], e.at("beta_isolated").get<double>(), t.rtol, t.atol));
     } else {
       CHECK(close(o.reynolds[i], e.at("re").get<double>(), t.rtol, t.atol));
       CHECK(close_vector(o.vec(i), e.at(m.family == Family::lift ? "force" : "torque"), t.rtol, t.atol));
@@ -87,8 +88,8 @@ TEST_CASE("models: every registered model has a reference table, and every table
   std::set<std::filesystem::path> expected;
   for (const ModelInfo* m : r.models()) {
     const auto path = reference_path(to_string(m->family), m->name);
-    INFO("registered " << to_string(m->family) << " model '" << m->name << "' (" << m->origin << ") has no reference table "
-                       << path << ": add it to tools/closure_reference.py");
+    INFO("registered " << to_string(m->family) << " model '" << m->name << "' (" << m->origin
+                       << ") has no reference table " << path << ": add it to tools/closure_reference.py");
     CHECK(std::filesystem::exists(path));
     expected.insert(path);
   }
@@ -107,8 +108,10 @@ TEST_CASE("models: reference tables through the plugins, row by row and in batch
       const ReferenceTable t = load_reference_table(path);
       std::vector<json> storage;
       std::vector<const json*> rows;
-      if (m->family == Family::voidage) rows = voidage_rows_as_particles(t, storage);
-      else for (const json& row : t.rows) rows.push_back(&row);
+      if (m->family == Family::voidage)
+        rows = voidage_rows_as_particles(t, storage);
+      else
+        for (const json& row : t.rows) rows.push_back(&row);
       // each row alone, with its validity flag
       for (const json* row : rows) check_outputs(t, *m, {row}, run_rows(*m, {row}), true);
       // groups with the same shape, params and fluid as one batch
@@ -136,7 +139,8 @@ TEST_CASE("models: the plugins' SIMD batch path equals the closures' scalar path
       // every distinct (shape, params) of the table, on 203 random states (not a multiple of the block)
       std::set<std::string> seen;
       for (const json& row : t.rows) {
-        const json shape = m->family == Family::voidage ? json{{"kind", "sphere"}, {"diameter", 0.0053}} : row.at("shape");
+        const json shape =
+            m->family == Family::voidage ? json{{"kind", "sphere"}, {"diameter", 0.0053}} : row.at("shape");
         if (!seen.insert(row.at("params").dump() + shape.dump()).second) continue;
         const auto cshape = shape_of(shape);
         Particles p;
@@ -159,7 +163,8 @@ TEST_CASE("models: the plugins' SIMD batch path equals the closures' scalar path
           closures::ParticleState<double> s{{p.slip[3 * i], p.slip[3 * i + 1], p.slip[3 * i + 2]},
                                             {p.axis[3 * i], p.axis[3 * i + 1], p.axis[3 * i + 2]},
                                             p.fluid_fraction[i]};
-          const auto k = model_kernel(to_string(m->family), m->name, resolve(*m, row.at("params")), cshape, {p.rho, p.mu}, s);
+          const auto k =
+              model_kernel(to_string(m->family), m->name, resolve(*m, row.at("params")), cshape, {p.rho, p.mu}, s);
           if (m->family == Family::drag) {
             REQUIRE(close(o.at(i), k.beta, 1e-12, 0));
             REQUIRE(close(o.reynolds[i], k.re, 1e-12, 0));

@@ -94,8 +94,9 @@ TEST_CASE("DragModel reports every parameter problem at once") {
     CHECK(e.lines()[1] ==
           "c.json: /hydrodynamics/drag/params/voidage: unknown voidage model 'nope'; valid: test_power, test_unity");
   }
-  CHECK_THROWS_WITH(DragModel(r, "stokes", nullptr, kRod, "c.json: /hydrodynamics/drag"),
-                    "c.json: /hydrodynamics/drag/model: unknown drag model 'stokes'; valid: test_sphere_only, test_stokes");
+  CHECK_THROWS_WITH(
+      DragModel(r, "stokes", nullptr, kRod, "c.json: /hydrodynamics/drag"),
+      "c.json: /hydrodynamics/drag/model: unknown drag model 'stokes'; valid: test_sphere_only, test_stokes");
 }
 
 TEST_CASE("Hydrodynamics builds the models of a case block and unites their needs") {
@@ -109,7 +110,8 @@ TEST_CASE("Hydrodynamics builds the models of a case block and unites their need
   CHECK_FALSE(h.torque);
   CHECK(h.needs() == (FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_AXIS));
   CHECK(Hydrodynamics::from_json(r, nullptr, kRod).empty());
-  CHECK_THROWS_WITH(Hydrodynamics::from_json(r, {{"lift", {{"model", "test_lift"}, {"params", {{"coeficient", 1}}}}}}, kRod),
-                    "/hydrodynamics/lift/params/coeficient: unknown parameter 'coeficient' of lift model 'test_lift' (did you mean "
-                    "'coefficient'?); valid: coefficient");
+  CHECK_THROWS_WITH(
+      Hydrodynamics::from_json(r, {{"lift", {{"model", "test_lift"}, {"params", {{"coeficient", 1}}}}}}, kRod),
+      "/hydrodynamics/lift/params/coeficient: unknown parameter 'coeficient' of lift model 'test_lift' (did you mean "
+      "'coefficient'?); valid: coefficient");
 }

@@ -118,8 +118,11 @@ TEST_CASE("the SDK refuses a host of another major or a too small host table, an
   auto entry = reinterpret_cast<fluidbed_plugin_entry_fn>(dlsym(h, FLUIDBED_PLUGIN_ENTRY_SYMBOL));
   REQUIRE(entry);
   static int registered = 0;
-  fluidbed_host host{FLUIDBED_ABI_MAJOR + 1, 0, sizeof(fluidbed_host), nullptr, nullptr,
-                     [](void*, const fluidbed_model_desc*) { ++registered; return int(FLUIDBED_OK); }};
+  fluidbed_host host{
+      FLUIDBED_ABI_MAJOR + 1, 0, sizeof(fluidbed_host), nullptr, nullptr, [](void*, const fluidbed_model_desc*) {
+        ++registered;
+        return int(FLUIDBED_OK);
+      }};
   std::uint32_t major = 0, minor = 0;
   CHECK(entry(&host, &major, &minor) == FLUIDBED_ABI_MISMATCH);
   CHECK(major == FLUIDBED_ABI_MAJOR);
@@ -162,14 +165,16 @@ TEST_CASE("a duplicate name is refused naming both files, and the library's othe
 
 TEST_CASE("a name registered twice by one library") {
   ModelRegistry r;
-  CHECK(single_error(r, lib("test_twice")) == lib("test_twice") + ": drag model 'test_twice' is registered twice by this library");
+  CHECK(single_error(r, lib("test_twice")) ==
+        lib("test_twice") + ": drag model 'test_twice' is registered twice by this library");
   CHECK(r.models().empty());
 }
 
 TEST_CASE("malformed descriptors are refused with the reason") {
   ModelRegistry r;
-  const std::string f1 = lib("test_bad_descriptor_1"), f2 = lib("test_bad_descriptor_2"), f3 = lib("test_bad_descriptor_3"),
-                    f4 = lib("test_bad_descriptor_4"), f5 = lib("test_bad_descriptor_5");
+  const std::string f1 = lib("test_bad_descriptor_1"), f2 = lib("test_bad_descriptor_2"),
+                    f3 = lib("test_bad_descriptor_3"), f4 = lib("test_bad_descriptor_4"),
+                    f5 = lib("test_bad_descriptor_5");
   CHECK(single_error(r, f1) == f1 + ": model 'test_bad' has family 'friction'; valid: drag, lift, torque, voidage");
   CHECK(single_error(r, f2) == f2 + ": model descriptor has struct_size 16, smaller than the " +
                                    std::to_string(sizeof(fluidbed_model_desc)) + " bytes of ABI 1.0");

@@ -24,7 +24,8 @@ std::vector<std::string> resolve_errors(const std::string& model, const nlohmann
                                         nlohmann::json* out = nullptr) {
   const auto& r = test_registry();
   ErrorList errors;
-  auto resolved = r.resolve_params(r.require(Family::drag, model, "t"), params, "case.json: /hydrodynamics/drag/params", errors);
+  auto resolved =
+      r.resolve_params(r.require(Family::drag, model, "t"), params, "case.json: /hydrodynamics/drag/params", errors);
   if (out) *out = resolved;
   return errors.lines();
 }
@@ -60,8 +61,12 @@ TEST_CASE("an unknown model name lists the valid ones, with a did-you-mean") {
 TEST_CASE("resolve_params fills defaults and keeps given values") {
   nlohmann::json out;
   CHECK(resolve_errors("test_stokes", nullptr, &out).empty());
-  CHECK(out == nlohmann::json{{"voidage", "test_power"}, {"reynolds", "superficial"}, {"scale", 1.0},
-                              {"repeat", 1},            {"verbose", false},            {"coefficients", nlohmann::json::object()}});
+  CHECK(out == nlohmann::json{{"voidage", "test_power"},
+                              {"reynolds", "superficial"},
+                              {"scale", 1.0},
+                              {"repeat", 1},
+                              {"verbose", false},
+                              {"coefficients", nlohmann::json::object()}});
   CHECK(resolve_errors("test_stokes", {{"scale", 2}, {"repeat", 3.0}, {"voidage", "test_unity"}}, &out).empty());
   CHECK(out["scale"] == 2.0);
   CHECK(out["repeat"].is_number_integer());
@@ -87,29 +92,34 @@ TEST_CASE("resolve_params reports every problem at once with its JSON pointer") 
                          "valid: voidage, reynolds, scale, repeat, verbose, coefficients");
   CHECK(lines[3] == at + "scale: 200 is outside the allowed range [0, 100]");
   CHECK(lines[4] == at + "verbose: expected true or false, got string \"yes\"");
-  CHECK(lines[5] == at + "voidage: unknown voidage model 'test_powr' (did you mean 'test_power'?); valid: test_power, test_unity");
+  CHECK(lines[5] ==
+        at + "voidage: unknown voidage model 'test_powr' (did you mean 'test_power'?); valid: test_power, test_unity");
 }
 
 TEST_CASE("invalid choices and non-object params") {
   const auto lines = resolve_errors("test_stokes", {{"reynolds", "superficia"}});
   REQUIRE(lines.size() == 1);
-  CHECK(lines[0] == "case.json: /hydrodynamics/drag/params/reynolds: 'superficia' is not a valid choice (did you mean "
-                    "'superficial'?); valid: superficial, interstitial");
+  CHECK(lines[0] ==
+        "case.json: /hydrodynamics/drag/params/reynolds: 'superficia' is not a valid choice (did you mean "
+        "'superficial'?); valid: superficial, interstitial");
   const auto not_object = resolve_errors("test_stokes", nlohmann::json::array({1}));
   REQUIRE(not_object.size() == 1);
   CHECK(not_object[0] ==
-        "case.json: /hydrodynamics/drag/params: expected an object of parameters of drag model 'test_stokes', got an array");
+        "case.json: /hydrodynamics/drag/params: expected an object of parameters of drag model 'test_stokes', got an "
+        "array");
   const auto none = resolve_errors("test_sphere_only", {{"x", 1}});
   REQUIRE(none.size() == 1);
-  CHECK(none[0] == "case.json: /hydrodynamics/drag/params/x: unknown parameter 'x' of drag model 'test_sphere_only'; "
-                   "valid: none (the model has no parameters)");
+  CHECK(none[0] ==
+        "case.json: /hydrodynamics/drag/params/x: unknown parameter 'x' of drag model 'test_sphere_only'; "
+        "valid: none (the model has no parameters)");
 }
 
 TEST_CASE("a locator places each key where it was set") {
   const auto& r = test_registry();
   ErrorList errors;
-  r.resolve_params(r.require(Family::drag, "test_stokes", "t"), {{"scale", -1}},
-                   [](const std::string& key) { return "base.json: /p/" + key; }, errors);
+  r.resolve_params(
+      r.require(Family::drag, "test_stokes", "t"), {{"scale", -1}},
+      [](const std::string& key) { return "base.json: /p/" + key; }, errors);
   REQUIRE(errors.size() == 1);
   CHECK(errors.lines()[0] == "base.json: /p/scale: -1 is outside the allowed range [0, 100]");
 }
@@ -151,14 +161,16 @@ TEST_CASE("create: a throwing constructor and a refused shape are InputErrors wi
     r.create(r.require(Family::drag, "test_sphere_only", "t"), nlohmann::json::object(), kRod, "x");
     FAIL("no error");
   } catch (const InputError& e) {
-    CHECK(std::string(e.what()) == "x: drag model 'test_sphere_only' refused: handles spheres only, got a spherocylinder");
+    CHECK(std::string(e.what()) ==
+          "x: drag model 'test_sphere_only' refused: handles spheres only, got a spherocylinder");
   }
   // The plugin's own check of an object parameter's inner keys.
   ErrorList errors;
   const ModelInfo& stokes = r.require(Family::drag, "test_stokes", "t");
   const auto p = r.resolve_params(stokes, {{"coefficients", {{"b", 1}}}}, "t", errors);
   REQUIRE(errors.empty());
-  CHECK_THROWS_WITH(r.create(stokes, p, kSphere), "drag model 'test_stokes' refused: coefficients: unknown key 'b'; valid: a");
+  CHECK_THROWS_WITH(r.create(stokes, p, kSphere),
+                    "drag model 'test_stokes' refused: coefficients: unknown key 'b'; valid: a");
 }
 
 TEST_CASE("a throwing evaluate is a RunError naming the model and its file") {
@@ -171,7 +183,8 @@ TEST_CASE("a throwing evaluate is a RunError naming the model and its file") {
     m->evaluate(b, res);
     FAIL("no error");
   } catch (const RunError& e) {
-    CHECK(std::string(e.what()) == "lift model 'test_throw_evaluate' (" + lib("test_throwing") + "): evaluate failed at particle 2");
+    CHECK(std::string(e.what()) ==
+          "lift model 'test_throw_evaluate' (" + lib("test_throwing") + "): evaluate failed at particle 2");
   }
 }
 

@@ -10,8 +10,8 @@ add_test(NAME repo:citations_resolve
 set_tests_properties(repo:citations_resolve PROPERTIES LABELS repo)
 
 # Every tracked C++ file is formatted as .clang-format says (clang-format 14, installed by tools/setup.sh;
-# exit 77, a skip, where it is missing). Label "format" (ctest -L format / -LE format); disabled, so
-# reported as "Not Run", while FLUIDBED_CHECK_FORMAT is OFF.
+# exit 77, a skip, where it is missing). Label "format" (ctest -L format / -LE format); a build
+# configured with -DFLUIDBED_CHECK_FORMAT=OFF reports it as "Not Run".
 add_test(NAME repo:format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(repo:format PROPERTIES LABELS "repo;format" SKIP_RETURN_CODE 77)
 if(NOT FLUIDBED_CHECK_FORMAT)

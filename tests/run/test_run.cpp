@@ -89,17 +89,18 @@ fs::path rod_case(const fs::path& dir) {
         s.angular_momentum.push_back({});
       }
   io::write_particle_state(dir / "rods.h5", s);
-  const Json c = {{"seed", 1},
-                  {"domain", {{"size", {0.052, 0.052, 0.2}}}},
-                  {"time", {{"end", 0.01}, {"dem_step", 1e-5}}},
-                  {"particles",
-                   {{"count", 96},
-                    {"shape", "spherocylinder"},
-                    {"diameter", 3e-3},
-                    {"length", 12e-3},
-                    {"density", 1000.0},
-                    {"initial", {{"file", "rods.h5"}}}}},
-                  {"output", {{"snapshot_interval", 0.005}, {"series_interval", 0.001}, {"checkpoint_interval", 0.005}}}};
+  const Json c = {
+      {"seed", 1},
+      {"domain", {{"size", {0.052, 0.052, 0.2}}}},
+      {"time", {{"end", 0.01}, {"dem_step", 1e-5}}},
+      {"particles",
+       {{"count", 96},
+        {"shape", "spherocylinder"},
+        {"diameter", 3e-3},
+        {"length", 12e-3},
+        {"density", 1000.0},
+        {"initial", {{"file", "rods.h5"}}}}},
+      {"output", {{"snapshot_interval", 0.005}, {"series_interval", 0.001}, {"checkpoint_interval", 0.005}}}};
   write_file_atomically(dir / "rods.json", c.dump(2));
   return dir / "rods.json";
 }
@@ -126,11 +127,13 @@ TEST_CASE("run: a tiny DEM-only case writes the documented results folder") {
   REQUIRE(r.status == 0);
   CHECK(r.out.empty());  // stdout carries only what was asked for
   const fs::path out = dir / "out";
-  for (const char* f : {"case.json", "manifest.json", "run.log", "summary.json", "results.h5", "particles.xdmf", "checkpoint.h5"})
+  for (const char* f :
+       {"case.json", "manifest.json", "run.log", "summary.json", "results.h5", "particles.xdmf", "checkpoint.h5"})
     CHECK(fs::exists(out / f));
   CHECK_FALSE(fs::exists(out / "fluid.xdmf"));
   CHECK_FALSE(has_tmp(out));
-  for (int t = 0; t <= 6; ++t) CHECK(fs::exists(out / io::ResultsFolder::particle_snapshot_name(static_cast<std::size_t>(t))));
+  for (int t = 0; t <= 6; ++t)
+    CHECK(fs::exists(out / io::ResultsFolder::particle_snapshot_name(static_cast<std::size_t>(t))));
 
   const Json s = read_json(out / "summary.json");
   for (const char* key : {"simulated_time_s", "wall_time_s", "threads", "particle_count", "total_particle_mass_kg",
@@ -147,14 +150,15 @@ TEST_CASE("run: a tiny DEM-only case writes the documented results folder") {
   CHECK(s["domain_size_m"] == Json({0.052, 0.052, 0.3}));
   CHECK(s["mean_pressure_drop_pa"].is_null());
   CHECK(s["particles_outside"] == 0);
-  for (const char* stage : {"dem", "dem_neighbour", "dem_forces", "dem_integration", "analysis", "output", "checkpoint"})
+  for (const char* stage :
+       {"dem", "dem_neighbour", "dem_forces", "dem_integration", "analysis", "output", "checkpoint"})
     CHECK(s["stage_wall_time_s"].contains(stage));
   CHECK(s["bed_height_m"].get<double>() > 0.0);
   CHECK(s["bed_height_m"].get<double>() < 0.04);
 
   const Json m = read_json(out / "manifest.json");
-  for (const char* key : {"fluidbed_version", "git_commit", "compiler", "build_type", "plugins", "threads", "seed", "host",
-                          "start_time", "command_line", "bed"})
+  for (const char* key : {"fluidbed_version", "git_commit", "compiler", "build_type", "plugins", "threads", "seed",
+                          "host", "start_time", "command_line", "bed"})
     CHECK(m.contains(key));
   CHECK(m["seed"] == 3);
   CHECK(m["bed"]["source"] == "file");
@@ -185,8 +189,8 @@ TEST_CASE("run: a tiny DEM-only case writes the documented results folder") {
   CHECK(log.find("mixing entropy and Lacey index on 2 x 2 x 10") != std::string::npos);
 
   if (python_h5py_available()) {
-    const std::string cmd = "/usr/bin/python3 " + std::string(FLUIDBED_SOURCE_DIR) + "/tests/io/check_results_h5py.py " +
-                            out.string() + " 2>&1";
+    const std::string cmd = "/usr/bin/python3 " + std::string(FLUIDBED_SOURCE_DIR) +
+                            "/tests/io/check_results_h5py.py " + out.string() + " 2>&1";
     CHECK(std::system(cmd.c_str()) == 0);
   } else {
     WARN("/usr/bin/python3 with h5py not found: the h5py layout check did not run");
@@ -213,7 +217,8 @@ TEST_CASE("run: resume after kill -9 at a random moment is bit-identical to an u
   bool killed = false;
   for (int attempt = 0; attempt < 6 && !killed; ++attempt) {
     fs::remove_all(dir / "killed");
-    const pid_t pid = spawn({"run", case_file.string(), "--out", "killed", "--threads", "1"}, dir, dir / "k.out", dir / "k.err");
+    const pid_t pid =
+        spawn({"run", case_file.string(), "--out", "killed", "--threads", "1"}, dir, dir / "k.out", dir / "k.err");
     while (!fs::exists(dir / "killed" / "checkpoint.h5")) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     const double delay = std::uniform_real_distribution<double>(0.05, 0.8)(rng) * whole_wall / (1 + attempt);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
@@ -243,8 +248,9 @@ TEST_CASE("run: resume after kill -9 at a random moment is bit-identical to an u
   // Every dataset of results.h5 identical, bit for bit, except the wall-time series.
   CHECK(check_same_results(dir / "whole" / "results.h5", dir / "killed" / "results.h5").size() >= 15);
   const Json sa = read_json(dir / "whole" / "summary.json"), sb = read_json(dir / "killed" / "summary.json");
-  for (const char* key : {"simulated_time_s", "steps", "bed_height_m", "mixing_entropy_final", "lacey_index_final", "t95_s",
-                          "kinetic_energy_j", "contacts_per_particle", "particles_outside", "snapshots", "status"})
+  for (const char* key :
+       {"simulated_time_s", "steps", "bed_height_m", "mixing_entropy_final", "lacey_index_final", "t95_s",
+        "kinetic_energy_j", "contacts_per_particle", "particles_outside", "snapshots", "status"})
     CHECK(sa[key] == sb[key]);
   CHECK(sb["resumes"] == 1);
   CHECK(read_json(dir / "killed" / "manifest.json")["resumes"].size() == 1);
@@ -309,9 +315,11 @@ TEST_CASE("mixing: the offline analysis equals the online series exactly, on any
     }
   }
   CHECK(matched == 5);
-  CHECK(j["mixing_entropy_final"].get<double>() == read_json(dir / "out" / "summary.json")["mixing_entropy_final"].get<double>());
+  CHECK(j["mixing_entropy_final"].get<double>() ==
+        read_json(dir / "out" / "summary.json")["mixing_entropy_final"].get<double>());
   const std::string csv = read_text_file(dir / "mixing.csv");
-  CHECK(csv.rfind("time_s,mixing_entropy,lacey_index,random_mixture_entropy,particles_outside,occupied_cells\n", 0) == 0);
+  CHECK(csv.rfind("time_s,mixing_entropy,lacey_index,random_mixture_entropy,particles_outside,occupied_cells\n", 0) ==
+        0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 6);
 
   // Another grid, against the analysis library applied to the stored snapshots.
@@ -346,7 +354,8 @@ TEST_CASE("run: bad input fails with exit 2 and a one-line message, before any w
       {{"--set", "/time/end=abc"}, "/time/end"},
       {{"--set", "/time/endd=1"}, "/time/endd"},
       {{"--set", "/particles/count=100"}, "holds 320 particles, /particles/count is 100"},
-      {{"--set", "/output/series_interval=0.0000123"}, "/output/series_interval: 1.23e-05 s is not a positive whole multiple"},
+      {{"--set", "/output/series_interval=0.0000123"},
+       "/output/series_interval: 1.23e-05 s is not a positive whole multiple"},
       {{"--set", R"(/fluid={"inlet": {"u_over_umf": 2}})"}, "/fluid/inlet: missing required key 'u_mf'"},
       {{"--set", "/particles/initial/file=missing.h5"}, "missing.h5"},
       {{"--threads", "0"}, "--threads: expected 1 to 4096"},
@@ -396,8 +405,8 @@ TEST_CASE("run: rods write their axes and orientation series") {
   CHECK(s["orientation"]["angle_histogram"].size() == 18);
   CHECK(read_text_file(dir / "out" / "particles.xdmf").find(":/axis") != std::string::npos);
   if (python_h5py_available()) {
-    const std::string cmd = "/usr/bin/python3 " + std::string(FLUIDBED_SOURCE_DIR) + "/tests/io/check_results_h5py.py " +
-                            (dir / "out").string() + " 2>&1";
+    const std::string cmd = "/usr/bin/python3 " + std::string(FLUIDBED_SOURCE_DIR) +
+                            "/tests/io/check_results_h5py.py " + (dir / "out").string() + " 2>&1";
     CHECK(std::system(cmd.c_str()) == 0);
   }
 }
@@ -405,16 +414,17 @@ TEST_CASE("run: rods write their axes and orientation series") {
 TEST_CASE("run: a generated bed is cached in its file, and the cached bed continues identically") {
   const fs::path dir = scratch("run_generate");
   fs::create_directories(dir);
-  const Json c = {{"seed", 9},
-                  {"domain", {{"size", {0.052, 0.052, 0.3}}}},
-                  {"time", {{"end", 0.005}, {"dem_step", 1e-5}}},
-                  {"particles",
-                   {{"count", 100},
-                    {"shape", "sphere"},
-                    {"diameter", 5.3e-3},
-                    {"density", 2500.0},
-                    {"initial", {{"file", "beds/generated.h5"}, {"generate", {{"region_max", {0.052, 0.052, 0.1}}}}}}}},
-                  {"output", {{"snapshot_interval", 0.005}, {"series_interval", 0.001}, {"checkpoint_interval", 0.005}}}};
+  const Json c = {
+      {"seed", 9},
+      {"domain", {{"size", {0.052, 0.052, 0.3}}}},
+      {"time", {{"end", 0.005}, {"dem_step", 1e-5}}},
+      {"particles",
+       {{"count", 100},
+        {"shape", "sphere"},
+        {"diameter", 5.3e-3},
+        {"density", 2500.0},
+        {"initial", {{"file", "beds/generated.h5"}, {"generate", {{"region_max", {0.052, 0.052, 0.1}}}}}}}},
+      {"output", {{"snapshot_interval", 0.005}, {"series_interval", 0.001}, {"checkpoint_interval", 0.005}}}};
   write_file_atomically(dir / "gen.json", c.dump(2));
   REQUIRE(cli({"run", "gen.json", "--out", "first", "--threads", "1"}, dir).status == 0);
   REQUIRE(fs::exists(dir / "beds" / "generated.h5"));

@@ -131,8 +131,8 @@ TEST_CASE("stages: a coupling stage runs once per coupling step, with its series
   CHECK(f.open_dataset("fluid/velocity").shape() == h5::Dims{3, 3, 2, 2, 3});
   CHECK(fs::exists(dir / "out" / "fluid.xdmf"));
   if (fs::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null") == 0) {
-    const std::string cmd = "/usr/bin/python3 " + std::string(FLUIDBED_SOURCE_DIR) + "/tests/io/check_results_h5py.py " +
-                            (dir / "out").string() + " 2>&1";
+    const std::string cmd = "/usr/bin/python3 " + std::string(FLUIDBED_SOURCE_DIR) +
+                            "/tests/io/check_results_h5py.py " + (dir / "out").string() + " 2>&1";
     CHECK(std::system(cmd.c_str()) == 0);  // includes the /fluid shapes
   }
   const std::string log = read_text_file(dir / "out" / "run.log");
@@ -146,7 +146,8 @@ TEST_CASE("stages: a crash after a checkpoint, then --resume, gives the uninterr
   const fs::path case_file = tiny_case(dir, 0.04);
   run::run_case(options(case_file, dir / "whole", updraft()));
   // Checkpoints every 0.02 s = 200 coupling steps; the crash comes 70 steps after the first.
-  CHECK_THROWS_WITH(run::run_case(options(case_file, dir / "crashed", updraft(270))), Catch::Contains("simulated crash"));
+  CHECK_THROWS_WITH(run::run_case(options(case_file, dir / "crashed", updraft(270))),
+                    Catch::Contains("simulated crash"));
   CHECK(Json::parse(read_text_file(dir / "crashed" / "summary.json"))["status"] == "failed");
   const run::RunResult r = run::resume_run(dir / "crashed", std::nullopt, {"test"}, false, updraft());
   CHECK(r.summary["status"] == "finished");
@@ -161,6 +162,7 @@ TEST_CASE("stages: with coupling stages every interval must be a whole number of
   const fs::path case_file = tiny_case(dir, 0.02);
   run::RunOptions o = options(case_file, dir / "out", updraft());
   o.overrides = {"/output/series_interval=0.00015"};  // 15 DEM steps: not a multiple of 10
-  CHECK_THROWS_WITH(run::run_case(o), Catch::Contains("/output/series_interval: 0.00015 s is not a positive whole multiple "
-                                                      "of /time/cfd_step (0.0001 s)"));
+  CHECK_THROWS_WITH(run::run_case(o),
+                    Catch::Contains("/output/series_interval: 0.00015 s is not a positive whole multiple "
+                                    "of /time/cfd_step (0.0001 s)"));
 }

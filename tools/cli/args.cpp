@@ -39,8 +39,8 @@ Args::Args(const ArgSpec& spec, const std::vector<std::string>& tokens) : comman
         const auto all = known();
         const std::string guess = closest_match(name, all);
         throw InputError("fluidbed " + command_ + ": unknown option '" + name + "'" +
-                         (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; valid options: " +
-                         (all.empty() ? std::string("none") : join(all)));
+                         (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                         "; valid options: " + (all.empty() ? std::string("none") : join(all)));
       }
     } else {
       positional_.push_back(t);
@@ -48,9 +48,9 @@ Args::Args(const ArgSpec& spec, const std::vector<std::string>& tokens) : comman
   }
   if (positional_.size() < spec.min_positional || positional_.size() > spec.max_positional)
     throw InputError("fluidbed " + command_ + ": expected " +
-                     (spec.min_positional == spec.max_positional ? std::to_string(spec.min_positional)
-                                                                 : std::to_string(spec.min_positional) + " to " +
-                                                                       std::to_string(spec.max_positional)) +
+                     (spec.min_positional == spec.max_positional
+                          ? std::to_string(spec.min_positional)
+                          : std::to_string(spec.min_positional) + " to " + std::to_string(spec.max_positional)) +
                      " positional argument(s), got " + std::to_string(positional_.size()) + "; usage: " + spec.usage);
 }
 
@@ -93,7 +93,9 @@ Vec3 parse_vec3(const std::string& text, const std::string& where) {
   return {parse_number(parts[0], where), parse_number(parts[1], where), parse_number(parts[2], where)};
 }
 
-double Args::number(const std::string& name) const { return parse_number(required(name), "fluidbed " + command_ + " " + name); }
+double Args::number(const std::string& name) const {
+  return parse_number(required(name), "fluidbed " + command_ + " " + name);
+}
 
 std::optional<double> Args::number_or(const std::string& name) const {
   auto v = value(name);
@@ -110,6 +112,8 @@ long Args::integer(const std::string& name, long fallback) const {
   return static_cast<long>(d);
 }
 
-Vec3 Args::vec3(const std::string& name) const { return parse_vec3(required(name), "fluidbed " + command_ + " " + name); }
+Vec3 Args::vec3(const std::string& name) const {
+  return parse_vec3(required(name), "fluidbed " + command_ + " " + name);
+}
 
 }  // namespace fluidbed::cli

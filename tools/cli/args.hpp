@@ -14,12 +14,12 @@
 namespace fluidbed::cli {
 
 struct ArgSpec {
-  std::string command;                   //!< "closure eval", for messages
-  std::set<std::string> value_options;   //!< e.g. {"--out", "--set", "--threads"}
-  std::set<std::string> flag_options;    //!< e.g. {"--json"}
+  std::string command;                  //!< "closure eval", for messages
+  std::set<std::string> value_options;  //!< e.g. {"--out", "--set", "--threads"}
+  std::set<std::string> flag_options;   //!< e.g. {"--json"}
   std::size_t min_positional = 0;
   std::size_t max_positional = 0;
-  std::string usage;                     //!< one line, shown with usage errors
+  std::string usage;  //!< one line, shown with usage errors
 };
 
 class Args {

@@ -10,12 +10,13 @@
 namespace fluidbed::cli {
 
 int cmd_bench_dem(const Tokens& tokens) {
-  const ArgSpec spec{"bench dem",
-                     {"--shape", "--state", "--threads", "--steps", "--cache"},
-                     {"--json"},
-                     0,
-                     0,
-                     "fluidbed bench dem --shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--cache DIR] [--json]"};
+  const ArgSpec spec{
+      "bench dem",
+      {"--shape", "--state", "--threads", "--steps", "--cache"},
+      {"--json"},
+      0,
+      0,
+      "fluidbed bench dem --shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--cache DIR] [--json]"};
   const Args args(spec, tokens);
   dem::BenchmarkOptions o;
   o.shape = args.required("--shape");
@@ -27,11 +28,13 @@ int cmd_bench_dem(const Tokens& tokens) {
   if (args.flag("--json")) {
     std::cout << result.dump() << "\n";
   } else {
-    std::printf("bench dem %s %s: %.4f us/particle-step, %lld steps on %d threads (%.1f steps/s), %.2f contacts per particle, %lld rebuilds\n",
-                o.shape.c_str(), o.state.c_str(), result["us_per_particle_step"].get<double>(),
-                static_cast<long long>(result["steps"].get<std::int64_t>()), result["threads"].get<int>(),
-                result["steps_per_second"].get<double>(), result["contacts_per_particle"].get<double>(),
-                static_cast<long long>(result["rebuilds"].get<std::int64_t>()));
+    std::printf(
+        "bench dem %s %s: %.4f us/particle-step, %lld steps on %d threads (%.1f steps/s), %.2f contacts per particle, "
+        "%lld rebuilds\n",
+        o.shape.c_str(), o.state.c_str(), result["us_per_particle_step"].get<double>(),
+        static_cast<long long>(result["steps"].get<std::int64_t>()), result["threads"].get<int>(),
+        result["steps_per_second"].get<double>(), result["contacts_per_particle"].get<double>(),
+        static_cast<long long>(result["rebuilds"].get<std::int64_t>()));
   }
   return 0;
 }

@@ -29,8 +29,7 @@ int cmd_check(const Tokens& tokens) {
       std::cout << case_schema().dump(2) << "\n";
     return 0;
   }
-  if (args.positional().size() != 1)
-    throw InputError("fluidbed check: expected the case file; usage: " + spec.usage);
+  if (args.positional().size() != 1) throw InputError("fluidbed check: expected the case file; usage: " + spec.usage);
   const Case c = load_case(args.positional()[0], args.values("--set"), &plugin_registry());
   if (args.flag("--print-merged")) std::cout << c.json().dump(2) << "\n";
   return 0;

@@ -26,7 +26,8 @@ namespace {
 
 //! "sphere:D" or "spherocylinder:D:L" (metres).
 fluidbed_shape parse_shape(const std::string& text, const std::string& where) {
-  const std::string usage = "expected sphere:D or spherocylinder:D:L (diameter D and total length L in metres), got '" + text + "'";
+  const std::string usage =
+      "expected sphere:D or spherocylinder:D:L (diameter D and total length L in metres), got '" + text + "'";
   const auto parts = split(text, ':');
   if (parts.size() == 2 && parts[0] == "sphere") {
     const double d = parse_number(parts[1], where + " (diameter)");
@@ -44,8 +45,8 @@ fluidbed_shape parse_shape(const std::string& text, const std::string& where) {
   }
   if (!parts.empty() && parts[0] != "sphere" && parts[0] != "spherocylinder") {
     const std::string guess = closest_match(parts[0], {"sphere", "spherocylinder"});
-    throw InputError(where + ": unknown shape '" + parts[0] + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
-                     "; " + usage);
+    throw InputError(where + ": unknown shape '" + parts[0] + "'" +
+                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; " + usage);
   }
   throw InputError(where + ": " + usage);
 }
@@ -61,8 +62,8 @@ Family required_family(const Args& args, const std::string& command) {
 double positive(const Args& args, const std::string& name, const std::string& command, const std::string& units) {
   const double v = args.number(name);
   if (!(v > 0) || !std::isfinite(v))
-    throw InputError("fluidbed " + command + " " + name + ": must be a finite number > 0" + (units.empty() ? "" : " " + units) +
-                     ", got " + *args.value(name));
+    throw InputError("fluidbed " + command + " " + name + ": must be a finite number > 0" +
+                     (units.empty() ? "" : " " + units) + ", got " + *args.value(name));
   return v;
 }
 
@@ -110,7 +111,8 @@ int cmd_closure_eval(const Tokens& tokens) {
   }
   const double eps = args.number("--fluid-fraction");
   if (!(eps > 0 && eps <= 1))
-    throw InputError("fluidbed closure eval --fluid-fraction: must be in (0, 1], got " + *args.value("--fluid-fraction"));
+    throw InputError("fluidbed closure eval --fluid-fraction: must be in (0, 1], got " +
+                     *args.value("--fluid-fraction"));
   if (args.has("--re") && family != Family::voidage)
     throw InputError("fluidbed closure eval --re: only for --family voidage (other families compute Re themselves)");
 
@@ -136,7 +138,8 @@ int cmd_closure_eval(const Tokens& tokens) {
   fluidbed_batch batch{1, rho, mu, w, 3, u, 3, &eps, 1, nullptr, 0};
 
   nlohmann::json out{{"family", to_string(family)}, {"model", name}};
-  const double angle = shape.kind == FLUIDBED_SHAPE_SPHEROCYLINDER || args.has("--axis") ? incidence_angle_deg(u, w) : 0.0;
+  const double angle =
+      shape.kind == FLUIDBED_SHAPE_SPHEROCYLINDER || args.has("--axis") ? incidence_angle_deg(u, w) : 0.0;
 
   ErrorList errors;
   const nlohmann::json params = registry.resolve_params(
@@ -163,7 +166,8 @@ int cmd_closure_eval(const Tokens& tokens) {
     if (family == Family::voidage) {
       if (args.has("--re")) {
         re = args.number("--re");
-        if (!(re >= 0) || !std::isfinite(re)) throw InputError("fluidbed closure eval --re: must be >= 0, got " + *args.value("--re"));
+        if (!(re >= 0) || !std::isfinite(re))
+          throw InputError("fluidbed closure eval --re: must be >= 0, got " + *args.value("--re"));
       }
       batch.reynolds = &re;
       batch.reynolds_stride = 1;
@@ -236,7 +240,7 @@ struct States {
 struct Item {
   std::string family, name, label, shape;
   std::optional<DragModel> drag;
-  std::unique_ptr<ModelInstance> other;  // lift, torque or voidage
+  std::unique_ptr<ModelInstance> other;         // lift, torque or voidage
   std::unique_ptr<ModelInstance> lift, torque;  // sets
 };
 
@@ -318,7 +322,8 @@ std::optional<Item> make_item(const ModelRegistry& registry, const ModelInfo& m)
       spdlog::debug("closure bench: {} on {}: {}", m.label(), shape_text(shape), e.what());
     }
   }
-  spdlog::warn("closure bench: {} refuses both the AR-4 and the AR-1 shape with default parameters; skipped", m.label());
+  spdlog::warn("closure bench: {} refuses both the AR-4 and the AR-1 shape with default parameters; skipped",
+               m.label());
   return std::nullopt;
 }
 
@@ -340,7 +345,8 @@ std::optional<Item> make_set(const ModelRegistry& registry, const std::string& n
     const ModelInfo& lift = registry.require(Family::lift, lt, name);
     const ModelInfo& torque = registry.require(Family::torque, lt, name);
     item.lift = registry.create(lift, registry.resolve_params(lift, nlohmann::json::object(), name, errors), kAr4);
-    item.torque = registry.create(torque, registry.resolve_params(torque, nlohmann::json::object(), name, errors), kAr4);
+    item.torque =
+        registry.create(torque, registry.resolve_params(torque, nlohmann::json::object(), name, errors), kAr4);
     item.label = name + ": " + item.drag->describe() + " + " + lt + " lift, torque";
     return item;
   } catch (const InputError& e) {
@@ -367,13 +373,16 @@ int cmd_closure_bench(const Tokens& tokens) {
   std::vector<std::size_t> sizes{1000, 1000000};
   if (args.has("--n")) {
     const long n = args.integer("--n", 0);
-    if (n < 1 || n > 100000000) throw InputError("fluidbed closure bench --n: must be an integer in [1, 1e8], got " + *args.value("--n"));
+    if (n < 1 || n > 100000000)
+      throw InputError("fluidbed closure bench --n: must be an integer in [1, 1e8], got " + *args.value("--n"));
     sizes = {static_cast<std::size_t>(n)};
   }
   std::vector<int> thread_counts{1, 2};
   if (args.has("--threads")) {
     const long t = args.integer("--threads", 0);
-    if (t < 1 || t > 1024) throw InputError("fluidbed closure bench --threads: must be an integer in [1, 1024], got " + *args.value("--threads"));
+    if (t < 1 || t > 1024)
+      throw InputError("fluidbed closure bench --threads: must be an integer in [1, 1024], got " +
+                       *args.value("--threads"));
     thread_counts = {static_cast<int>(t)};
   }
   const double round_seconds = args.has("--seconds") ? args.number("--seconds") : 0.1;
@@ -404,8 +413,9 @@ int cmd_closure_bench(const Tokens& tokens) {
       valid.emplace_back("mp_set");
       valid.emplace_back("sp_set");
     }
-    throw InputError("fluidbed closure bench: nothing to run for" + std::string(family ? " --family " + to_string(*family) : "") +
-                     (model ? " --model " + *model : "") + "; valid models: " + (valid.empty() ? "none registered" : join(valid)));
+    throw InputError(
+        "fluidbed closure bench: nothing to run for" + std::string(family ? " --family " + to_string(*family) : "") +
+        (model ? " --model " + *model : "") + "; valid models: " + (valid.empty() ? "none registered" : join(valid)));
   }
 
   const std::size_t max_n = *std::max_element(sizes.begin(), sizes.end());
@@ -420,7 +430,10 @@ int cmd_closure_bench(const Tokens& tokens) {
         timings.push_back({{"n", n}, {"threads", t}, {"ns_per_particle", ns}});
         spdlog::debug("closure bench: {} n={} threads={}: {:.1f} ns/particle", item.label, n, t, ns);
       }
-    results.push_back({{"family", item.family}, {"model", item.name}, {"label", item.label}, {"shape", item.shape},
+    results.push_back({{"family", item.family},
+                       {"model", item.name},
+                       {"label", item.label},
+                       {"shape", item.shape},
                        {"timings", timings}});
   }
 
@@ -430,8 +443,9 @@ int cmd_closure_bench(const Tokens& tokens) {
     const nlohmann::json out{
         {"command", command},
         {"version", build_info::version},
-        {"states", "Re = rho_f d_v |w| / mu_f log-uniform in [1, 5000], random slip directions and axes, eps_f uniform in "
-                   "[0.4, 1], rho_f = 1.2 kg/m^3, mu_f = 1.568e-5 Pa s; seed 20200801"},
+        {"states",
+         "Re = rho_f d_v |w| / mu_f log-uniform in [1, 5000], random slip directions and axes, eps_f uniform in "
+         "[0.4, 1], rho_f = 1.2 kg/m^3, mu_f = 1.568e-5 Pa s; seed 20200801"},
         {"method", "batch split in one contiguous chunk per thread; fastest of 3 rounds of repeated evaluations"},
         {"results", results}};
     std::cout << out.dump(2) << "\n";
@@ -440,11 +454,14 @@ int cmd_closure_bench(const Tokens& tokens) {
   std::printf("%s\nns per particle (fastest of 3 rounds); states: Re 1-5000 log-uniform, random axes, eps_f 0.4-1\n",
               command.c_str());
   int width = 5;
-  for (const auto& r : results) width = std::max(width, static_cast<int>(r["label"].get<std::string>().size()) + 2 +
-                                                            (r["shape"] != shape_text(kAr4) ? 3 + static_cast<int>(r["shape"].get<std::string>().size()) : 0));
+  for (const auto& r : results)
+    width = std::max(
+        width, static_cast<int>(r["label"].get<std::string>().size()) + 2 +
+                   (r["shape"] != shape_text(kAr4) ? 3 + static_cast<int>(r["shape"].get<std::string>().size()) : 0));
   std::printf("%-8s %-*s", "family", width, "model");
   for (const std::size_t n : sizes)
-    for (const int t : thread_counts) std::printf(" %14s", ("n=" + std::to_string(n) + " T=" + std::to_string(t)).c_str());
+    for (const int t : thread_counts)
+      std::printf(" %14s", ("n=" + std::to_string(n) + " T=" + std::to_string(t)).c_str());
   std::printf("\n");
   for (const auto& r : results) {
     std::string label = r["label"].get<std::string>();

@@ -93,15 +93,17 @@ int make_plots(const fs::path& exe, const fs::path& out) {
 }  // namespace
 
 int cmd_compare(const Tokens& tokens) {
-  const ArgSpec spec{"compare",
-                     {"--out", "--jobs", "--threads"},
-                     {"--dry-run", "--report", "--no-plots"},
-                     1,
-                     1,
-                     "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]"};
+  const ArgSpec spec{
+      "compare",
+      {"--out", "--jobs", "--threads"},
+      {"--dry-run", "--report", "--no-plots"},
+      1,
+      1,
+      "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]"};
   const Args args(spec, tokens);
   const long jobs = args.integer("--jobs", 1);
-  if (jobs < 1 || jobs > 1024) throw InputError("fluidbed compare --jobs: expected 1 to 1024, got " + std::to_string(jobs));
+  if (jobs < 1 || jobs > 1024)
+    throw InputError("fluidbed compare --jobs: expected 1 to 1024, got " + std::to_string(jobs));
   std::optional<int> requested_threads;
   if (args.has("--threads")) {
     const long t = args.integer("--threads", 1);
@@ -113,14 +115,16 @@ int cmd_compare(const Tokens& tokens) {
   const fs::path out = args.value("--out") ? fs::path(*args.value("--out")) : fs::path("runs") / s.name;
 
   if (args.flag("--dry-run") && args.flag("--report"))
-    throw InputError("fluidbed compare: --dry-run and --report exclude each other (the plan, or the table of what ran)");
+    throw InputError(
+        "fluidbed compare: --dry-run and --report exclude each other (the plan, or the table of what ran)");
   if (args.flag("--dry-run")) {
     const auto lines = sweep::dry_run(s, out);
     bool invalid = false;
     std::cout << "# " << s.name << ": " << s.runs.size() << " runs into " << out.string() << "\n";
     for (const auto& l : lines) {
-      std::cout << l.run << "  case " << l.case_name << "  U/U_mf " << (l.u_over_umf.is_null() ? "-" : l.u_over_umf.dump())
-                << "  " << l.action << (l.error.empty() ? "" : ": " + l.error) << "\n";
+      std::cout << l.run << "  case " << l.case_name << "  U/U_mf "
+                << (l.u_over_umf.is_null() ? "-" : l.u_over_umf.dump()) << "  " << l.action
+                << (l.error.empty() ? "" : ": " + l.error) << "\n";
       invalid = invalid || l.action == "invalid";
     }
     return invalid ? 2 : 0;
@@ -137,8 +141,9 @@ int cmd_compare(const Tokens& tokens) {
                  options.jobs, options.threads, options.jobs * options.threads, cores);
 
   const bool report = args.flag("--report");
-  const auto outcomes = report ? std::vector<sweep::RunOutcome>(s.runs.size(), sweep::RunOutcome{"report", std::nullopt, ""})
-                               : sweep::run_sweep(s, options);
+  const auto outcomes =
+      report ? std::vector<sweep::RunOutcome>(s.runs.size(), sweep::RunOutcome{"report", std::nullopt, ""})
+             : sweep::run_sweep(s, options);
   const auto rows = sweep::table_rows(s, out, outcomes);
   sweep::write_tables(s, out, rows);
   std::size_t finished = 0;

@@ -18,7 +18,8 @@ namespace fluidbed::cli {
 namespace {
 
 std::array<int, 3> parse_grid(const std::string& text) {
-  const std::string error = "fluidbed mixing --grid: expected three whole numbers NX,NY,NZ from 1 to 10000, got '" + text + "'";
+  const std::string error =
+      "fluidbed mixing --grid: expected three whole numbers NX,NY,NZ from 1 to 10000, got '" + text + "'";
   std::vector<std::string> parts;
   std::stringstream ss(text);
   std::string item;
@@ -34,7 +35,9 @@ std::array<int, 3> parse_grid(const std::string& text) {
   return cells;
 }
 
-nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -71,9 +74,8 @@ int cmd_mixing(const Tokens& tokens) {
   const h5::Dataset colour = particles.open_dataset("colour");
   const std::size_t n = static_cast<std::size_t>(particles.int_attribute("count"));
 
-  nlohmann::json entropy = nlohmann::json::array(), lacey = nlohmann::json::array(),
-                 ceiling = nlohmann::json::array(), outside = nlohmann::json::array(),
-                 occupied = nlohmann::json::array();
+  nlohmann::json entropy = nlohmann::json::array(), lacey = nlohmann::json::array(), ceiling = nlohmann::json::array(),
+                 outside = nlohmann::json::array(), occupied = nlohmann::json::array();
   std::vector<double> values;
   std::ostringstream csv;
   csv << "time_s,mixing_entropy,lacey_index,random_mixture_entropy,particles_outside,occupied_cells\n";

@@ -22,8 +22,8 @@ std::optional<Family> family_option(const Args& args, const std::string& command
 }
 
 std::string parameter_line(const nlohmann::json& p) {
-  std::string line = "    " + p["name"].get<std::string>() + " (" + p["type"].get<std::string>() + ", default " +
-                     p["default"].dump();
+  std::string line =
+      "    " + p["name"].get<std::string>() + " (" + p["type"].get<std::string>() + ", default " + p["default"].dump();
   if (!p["units"].get<std::string>().empty()) line += std::string(" ") + p["units"].get<std::string>();
   if (!p["choices"].empty()) {
     std::vector<std::string> c;
@@ -40,7 +40,8 @@ std::string parameter_line(const nlohmann::json& p) {
 }  // namespace
 
 int cmd_models(const Tokens& tokens) {
-  const ArgSpec spec{"models", {"--family"}, {"--json"}, 0, 0, "fluidbed models [--family drag|lift|torque|voidage] [--json]"};
+  const ArgSpec spec{
+      "models", {"--family"}, {"--json"}, 0, 0, "fluidbed models [--family drag|lift|torque|voidage] [--json]"};
   const Args args(spec, tokens);
   const auto family = family_option(args, "models");
   const ModelRegistry& registry = plugin_registry();
@@ -57,8 +58,10 @@ int cmd_models(const Tokens& tokens) {
     std::cout << m["family"].get<std::string>() << " " << m["name"].get<std::string>() << " "
               << m["version"].get<std::string>() << ": " << m["summary"].get<std::string>() << "\n";
     std::cout << "    from " << m["origin"].get<std::string>() << "\n";
-    if (!m["citation"].get<std::string>().empty()) std::cout << "    source: " << m["citation"].get<std::string>() << "\n";
-    if (!m["validity"].get<std::string>().empty()) std::cout << "    validity: " << m["validity"].get<std::string>() << "\n";
+    if (!m["citation"].get<std::string>().empty())
+      std::cout << "    source: " << m["citation"].get<std::string>() << "\n";
+    if (!m["validity"].get<std::string>().empty())
+      std::cout << "    validity: " << m["validity"].get<std::string>() << "\n";
     for (const auto& p : m["parameters"]) std::cout << parameter_line(p) << "\n";
   }
   return 0;

@@ -30,14 +30,17 @@ int cmd_run(const Tokens& tokens) {
 
   if (args.has("--resume")) {
     if (!args.positional().empty() || args.has("--out"))
-      throw InputError("fluidbed run --resume: takes only the results folder (and --threads, --set /time/end=T); the "
-                       "case, overrides and folder are those of the run; usage: " + spec.usage);
+      throw InputError(
+          "fluidbed run --resume: takes only the results folder (and --threads, --set /time/end=T); the "
+          "case, overrides and folder are those of the run; usage: " +
+          spec.usage);
     // The one override a resumed run takes: a later end time, to run a run on.
     std::optional<double> new_end;
     for (const std::string& set : args.values("--set")) {
       const std::string key = "/time/end=";
       if (set.rfind(key, 0) != 0 || new_end)
-        throw InputError("fluidbed run --resume: --set " + set + ": a resumed run takes one override, /time/end=T (a "
+        throw InputError("fluidbed run --resume: --set " + set +
+                         ": a resumed run takes one override, /time/end=T (a "
                          "later end time); the rest of its case is fixed");
       const std::string value = set.substr(key.size());
       char* stop = nullptr;

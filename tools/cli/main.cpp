@@ -44,7 +44,8 @@ int dispatch(std::vector<std::string> argv) {
     if (t == "--log-level" || t.rfind("--log-level=", 0) == 0) {
       std::string value;
       if (t == "--log-level") {
-        if (i + 1 >= argv.size()) throw InputError("fluidbed: option --log-level needs a value: trace, debug, info, warn, error, off");
+        if (i + 1 >= argv.size())
+          throw InputError("fluidbed: option --log-level needs a value: trace, debug, info, warn, error, off");
         value = argv[i + 1];
         argv.erase(argv.begin() + static_cast<long>(i), argv.begin() + static_cast<long>(i) + 2);
       } else {
@@ -75,11 +76,10 @@ int dispatch(std::vector<std::string> argv) {
   }
 
   // Two-word commands first ("closure eval", "bench dem"), then one-word ones.
-  const std::map<std::string, Command> two{{"closure eval", cmd_closure_eval},
-                                           {"closure bench", cmd_closure_bench},
-                                           {"bench dem", cmd_bench_dem}};
-  const std::map<std::string, Command> one{{"models", cmd_models}, {"check", cmd_check},   {"run", cmd_run},
-                                           {"mixing", cmd_mixing}, {"compare", cmd_compare}};
+  const std::map<std::string, Command> two{
+      {"closure eval", cmd_closure_eval}, {"closure bench", cmd_closure_bench}, {"bench dem", cmd_bench_dem}};
+  const std::map<std::string, Command> one{
+      {"models", cmd_models}, {"check", cmd_check}, {"run", cmd_run}, {"mixing", cmd_mixing}, {"compare", cmd_compare}};
   if (argv.size() >= 2) {
     if (auto it = two.find(first + " " + argv[1]); it != two.end())
       return it->second(Tokens(argv.begin() + 2, argv.end()));
@@ -93,8 +93,8 @@ int dispatch(std::vector<std::string> argv) {
   }
   std::vector<std::string> names{"--version", "models", "check", "run", "closure", "bench", "mixing", "compare"};
   const std::string guess = closest_match(first, names);
-  throw InputError("fluidbed: unknown command '" + first + "'" + (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
-                   "; valid commands: " + join(names));
+  throw InputError("fluidbed: unknown command '" + first + "'" +
+                   (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; valid commands: " + join(names));
 }
 
 }  // namespace

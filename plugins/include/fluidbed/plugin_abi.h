@@ -31,8 +31,8 @@ extern "C" {
 /* Return codes of every function of the ABI. */
 enum fluidbed_status {
   FLUIDBED_OK = 0,
-  FLUIDBED_ERROR = 1,        /* see the message buffer */
-  FLUIDBED_ABI_MISMATCH = 2  /* entry: the host's major ABI version is not the plugin's */
+  FLUIDBED_ERROR = 1,       /* see the message buffer */
+  FLUIDBED_ABI_MISMATCH = 2 /* entry: the host's major ABI version is not the plugin's */
 };
 
 enum fluidbed_log_level {
@@ -66,8 +66,8 @@ typedef struct fluidbed_param_desc {
   const char *units;        /* SI units, "" when dimensionless or not a number */
   double minimum;           /* numbers: allowed range, inclusive; -HUGE_VAL / HUGE_VAL when open */
   double maximum;
-  const char *choices;      /* strings: allowed values separated by '|', NULL when free */
-  const char *doc;          /* one line */
+  const char *choices; /* strings: allowed values separated by '|', NULL when free */
+  const char *doc;     /* one line */
 } fluidbed_param_desc;
 
 enum fluidbed_shape_kind { FLUIDBED_SHAPE_SPHERE = 0, FLUIDBED_SHAPE_SPHEROCYLINDER = 1 };
@@ -87,7 +87,7 @@ typedef struct fluidbed_batch {
   double fluid_viscosity; /* mu_f [Pa s] */
   const double *slip;     /* w = v_f - v_p [m/s], 3 per particle */
   size_t slip_stride;
-  const double *axis;     /* unit axis u [-], 3 per particle; NULL unless FLUIDBED_NEEDS_AXIS */
+  const double *axis; /* unit axis u [-], 3 per particle; NULL unless FLUIDBED_NEEDS_AXIS */
   size_t axis_stride;
   const double *fluid_fraction; /* eps_f [-]; NULL unless FLUIDBED_NEEDS_FLUID_FRACTION */
   size_t fluid_fraction_stride;

@@ -126,7 +126,8 @@ inline int register_models(const fluidbed_host* host, uint32_t* plugin_abi_major
   if (plugin_abi_minor) *plugin_abi_minor = FLUIDBED_ABI_MINOR;
   if (!host || host->abi_major != FLUIDBED_ABI_MAJOR) return FLUIDBED_ABI_MISMATCH;
   // The host table must hold every field of ABI 1.0 that is used here.
-  if (host->struct_size < offsetof(fluidbed_host, register_model) + sizeof(host->register_model) || !host->register_model)
+  if (host->struct_size < offsetof(fluidbed_host, register_model) + sizeof(host->register_model) ||
+      !host->register_model)
     return FLUIDBED_ERROR;
   detail::host_slot() = host;
   for (const fluidbed_model_desc* m : models) {
@@ -139,8 +140,8 @@ inline int register_models(const fluidbed_host* host, uint32_t* plugin_abi_major
 }  // namespace fluidbed::sdk
 
 //! Defines the plugin's single exported symbol, registering the given descriptors.
-#define FLUIDBED_PLUGIN_MODELS(...)                                                                  \
-  extern "C" FLUIDBED_PLUGIN_EXPORT int fluidbed_plugin_entry(                                       \
-      const fluidbed_host* host, uint32_t* plugin_abi_major, uint32_t* plugin_abi_minor) {           \
-    return ::fluidbed::sdk::register_models(host, plugin_abi_major, plugin_abi_minor, {__VA_ARGS__}); \
+#define FLUIDBED_PLUGIN_MODELS(...)                                                                                  \
+  extern "C" FLUIDBED_PLUGIN_EXPORT int fluidbed_plugin_entry(const fluidbed_host* host, uint32_t* plugin_abi_major, \
+                                                              uint32_t* plugin_abi_minor) {                          \
+    return ::fluidbed::sdk::register_models(host, plugin_abi_major, plugin_abi_minor, {__VA_ARGS__});                \
   }

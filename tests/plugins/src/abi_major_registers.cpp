@@ -3,7 +3,8 @@
 
 static const fluidbed_model_desc kModel = unit_drag("test_abi2_model");
 
-extern "C" FLUIDBED_PLUGIN_EXPORT int fluidbed_plugin_entry(const fluidbed_host* host, uint32_t* major, uint32_t* minor) {
+extern "C" FLUIDBED_PLUGIN_EXPORT int fluidbed_plugin_entry(const fluidbed_host* host, uint32_t* major,
+                                                            uint32_t* minor) {
   *major = 2;
   *minor = 0;
   host->register_model(host->context, &kModel);

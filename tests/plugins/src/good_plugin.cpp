@@ -131,11 +131,11 @@ const fluidbed_param_desc kCoefficientParam[] = {
 const fluidbed_model_desc kStokes = fluidbed::sdk::describe<TestStokes>(
     {"drag", "test_stokes", "1.2.3", "Stokes drag for tests", "G. G. Stokes (1851)", "Re < 1", kStokesParams, 6,
      FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_VOIDAGE_MODEL});
-const fluidbed_model_desc kPower = fluidbed::sdk::describe<TestPower>(
-    {"voidage", "test_power", "1.0.0", "power-law voidage for tests", "none", "any", kPowerParams, 2,
-     FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_REYNOLDS});
-const fluidbed_model_desc kUnity = fluidbed::sdk::describe<TestUnity>(
-    {"voidage", "test_unity", "1.0.0", "f = 1", "none", "any", nullptr, 0, 0});
+const fluidbed_model_desc kPower =
+    fluidbed::sdk::describe<TestPower>({"voidage", "test_power", "1.0.0", "power-law voidage for tests", "none", "any",
+                                        kPowerParams, 2, FLUIDBED_NEEDS_FLUID_FRACTION | FLUIDBED_NEEDS_REYNOLDS});
+const fluidbed_model_desc kUnity =
+    fluidbed::sdk::describe<TestUnity>({"voidage", "test_unity", "1.0.0", "f = 1", "none", "any", nullptr, 0, 0});
 const fluidbed_model_desc kLift = fluidbed::sdk::describe<TestVector<false>>(
     {"lift", "test_lift", "1.0.0", "lift for tests", "none", "any", kCoefficientParam, 1, FLUIDBED_NEEDS_AXIS});
 const fluidbed_model_desc kTorque = fluidbed::sdk::describe<TestVector<true>>(

@@ -14,7 +14,8 @@ DescriptorV17 make() {
 const DescriptorV17 kModel = make();
 }  // namespace
 
-extern "C" FLUIDBED_PLUGIN_EXPORT int fluidbed_plugin_entry(const fluidbed_host* host, uint32_t* major, uint32_t* minor) {
+extern "C" FLUIDBED_PLUGIN_EXPORT int fluidbed_plugin_entry(const fluidbed_host* host, uint32_t* major,
+                                                            uint32_t* minor) {
   *major = 1;
   *minor = 7;
   if (host->abi_major != 1) return FLUIDBED_ABI_MISMATCH;

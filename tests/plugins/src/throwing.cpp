@@ -5,7 +5,9 @@
 
 namespace {
 struct ThrowsInCreate {
-  ThrowsInCreate(const nlohmann::json&, const fluidbed_shape&) { throw std::runtime_error("cannot build: deliberately broken"); }
+  ThrowsInCreate(const nlohmann::json&, const fluidbed_shape&) {
+    throw std::runtime_error("cannot build: deliberately broken");
+  }
   void evaluate(const fluidbed_batch&, fluidbed_result&) const {}
 };
 struct ThrowsSomethingOdd {

@@ -55,22 +55,22 @@ constexpr Inertia spherocylinder_inertia(double rho_p, double d, double L) noexc
   const double m_c = rho_p * std::numbers::pi * R * R * h;
   const double m_h = rho_p * 2.0 / 3.0 * std::numbers::pi * R * R * R;
   const double axial = m_c * R * R / 2.0 + 4.0 / 5.0 * m_h * R * R;
-  const double transverse = m_c * (R * R / 4.0 + h * h / 12.0) + 2.0 * m_h * (2.0 * R * R / 5.0 + h * h / 4.0 + 3.0 * h * R / 8.0);
+  const double transverse =
+      m_c * (R * R / 4.0 + h * h / 12.0) + 2.0 * m_h * (2.0 * R * R / 5.0 + h * h / 4.0 + 3.0 * h * R / 8.0);
   return {axial, transverse};
 }
-
 
 //! Everything the closures need to know about a particle's shape, computed once per model instance.
 //! A sphere carries Phi = 1 exactly and d_v = d exactly (the Phi = 1 trap of docs/closures.md §1).
 struct ParticleShape {
   bool sphere = true;
-  double diameter = 0.0;        //!< d: sphere or cylinder diameter [m]
-  double length = 0.0;          //!< L: total tip-to-tip length [m] (= d for a sphere)
-  double rod_length = 0.0;      //!< L_rod = L - d [m]
-  double volume = 0.0;          //!< V [m^3]
-  double surface = 0.0;         //!< A [m^2]
+  double diameter = 0.0;             //!< d: sphere or cylinder diameter [m]
+  double length = 0.0;               //!< L: total tip-to-tip length [m] (= d for a sphere)
+  double rod_length = 0.0;           //!< L_rod = L - d [m]
+  double volume = 0.0;               //!< V [m^3]
+  double surface = 0.0;              //!< A [m^2]
   double equivalent_diameter = 0.0;  //!< d_v [m]
-  double sphericity = 1.0;      //!< Phi [-]
+  double sphericity = 1.0;           //!< Phi [-]
 
   static ParticleShape make_sphere(double d) noexcept { return make(true, d, d); }
   static ParticleShape make_spherocylinder(double d, double L) noexcept { return make(L == d, d, L); }

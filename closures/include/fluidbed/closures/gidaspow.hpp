@@ -46,7 +46,8 @@ class GidaspowDrag {
 
   //! Ergun's fixed-bed pressure gradient -dp/dz [Pa/m] for superficial velocity U [m/s], fluid
   //! fraction eps_f and particle diameter d [m] (the reference of the fixed-bed verification).
-  static double ergun_pressure_gradient(const FluidProperties& fluid, double superficial_velocity, double eps_f, double d) {
+  static double ergun_pressure_gradient(const FluidProperties& fluid, double superficial_velocity, double eps_f,
+                                        double d) {
     const double es = 1.0 - eps_f, u = superficial_velocity;
     return 150.0 * fluid.viscosity * u * es * es / (eps_f * eps_f * eps_f * d * d) +
            1.75 * fluid.density * u * u * es / (eps_f * eps_f * eps_f * d);

@@ -136,8 +136,8 @@ class HoelzerSommerfeldDrag {
       inv_sqrt_phi_par = M::sqrt((half_surface_ - end_area_ - side_area_ * mean) * inv_area_e_);
     }
     // C_D Re = 8/sqrt(Phi_par) + 16/sqrt(Phi) + 3 sqrt(Re)/Phi^(3/4) + N Re / Phi_perp
-    const T cd_re = 8.0 * inv_sqrt_phi_par + 16.0 * inv_sqrt_phi_ + (3.0 * inv_phi_34_) * M::sqrt(re) +
-                    newton_ * re * inv_phi_perp;
+    const T cd_re =
+        8.0 * inv_sqrt_phi_par + 16.0 * inv_sqrt_phi_ + (3.0 * inv_phi_34_) * M::sqrt(re) + newton_ * re * inv_phi_perp;
     const T beta = (std::numbers::pi / 8.0 * fluid.viscosity * shape_.equivalent_diameter) * cd_re / s;
     return {M::select(slip_norm == 0.0, 0.0, beta), re, M::no_lanes()};  // no fitted range: never outside
   }

@@ -81,7 +81,7 @@ struct SolidsTerms {
   T ln_es;         //!< ln eps_s where eps_s > 0, else 0
   MaskOf<T> some;  //!< eps_s > 0
   T sqrt_es;
-  T one_minus;     //!< 1 - eps_s = eps_f
+  T one_minus;  //!< 1 - eps_s = eps_f
   T one_minus_sq;
   T inv_one_minus;  //!< 1 / (1 - eps_s)
 
@@ -107,8 +107,9 @@ template <class T>
 T sanjeevi_normalised_drag(const T& re, const T& ln_re, const SolidsTerms<T>& st, const SanjeeviCoefficients& k) {
   const T f_isol = sanjeevi_isolated_cd_re(re, ln_re, k) * (1.0 / 24.0);
   const T f_es = k.a * st.sqrt_es * st.one_minus_sq + k.b * st.es * (st.inv_one_minus * st.inv_one_minus);
-  const T f_re_es = st.re_es_power(ln_re, k.c, k.d) * (k.e * st.one_minus + k.f * st.es * st.es * st.es * st.inv_one_minus) +
-                    k.g * st.es * st.one_minus_sq * re;
+  const T f_re_es =
+      st.re_es_power(ln_re, k.c, k.d) * (k.e * st.one_minus + k.f * st.es * st.es * st.es * st.inv_one_minus) +
+      k.g * st.es * st.one_minus_sq * re;
   return f_isol * st.one_minus_sq + f_es + f_re_es;
 }
 
@@ -125,16 +126,19 @@ T sanjeevi_isolated_torque(const T& re, const T& ln_re) {
 
 //! T_P,mag(Re, eps_s) (Eqs. 32-33) [-].
 template <class T>
-T sanjeevi_torque_magnitude(const T& re, const T& ln_re, const SolidsTerms<T>& st, const SanjeeviTorqueCoefficients& k) {
-  const T t_re_es = st.re_es_power(ln_re, k.a, k.b) * (k.c * st.one_minus + k.d * st.es * st.es * st.es * st.inv_one_minus) +
-                    k.e * st.es * st.one_minus_sq * re;
+T sanjeevi_torque_magnitude(const T& re, const T& ln_re, const SolidsTerms<T>& st,
+                            const SanjeeviTorqueCoefficients& k) {
+  const T t_re_es =
+      st.re_es_power(ln_re, k.a, k.b) * (k.c * st.one_minus + k.d * st.es * st.es * st.es * st.inv_one_minus) +
+      k.e * st.es * st.one_minus_sq * re;
   return sanjeevi_isolated_torque(re, ln_re) * st.one_minus_sq + t_re_es;
 }
 
 //! Shared set-up of the four Sanjeevi models: shape, basis, Re and ln Re.
 class SanjeeviBase {
  public:
-  SanjeeviBase(const ParticleShape& shape, ReynoldsBasis basis) : shape_(shape), basis_(basis), shape_outside_(!shape.is_ar4()) {}
+  SanjeeviBase(const ParticleShape& shape, ReynoldsBasis basis)
+      : shape_(shape), basis_(basis), shape_outside_(!shape.is_ar4()) {}
   const ParticleShape& shape() const noexcept { return shape_; }
 
  protected:
@@ -158,8 +162,8 @@ class SanjeeviBase {
   }
   template <class T>
   MaskOf<T> outside_multi(const T& slip_norm, const T& re, const T& es) const {
-    return outside<T>(slip_norm, (re < kSanjeeviMultiMinRe) || (re > kSanjeeviMultiMaxRe) || (es < kSanjeeviMinSolids) ||
-                                     (es > kSanjeeviMaxSolids));
+    return outside<T>(slip_norm, (re < kSanjeeviMultiMinRe) || (re > kSanjeeviMultiMaxRe) ||
+                                     (es < kSanjeeviMinSolids) || (es > kSanjeeviMaxSolids));
   }
 
   ParticleShape shape_;
@@ -226,7 +230,8 @@ class SanjeeviMultiParticleLift : public SanjeeviBase {
     const T f90 = sanjeevi_normalised_drag(c.re, c.ln_re, st, table_.phi90);
     // F_L = 3 pi mu_f d_v (Fbar_D,90 - Fbar_D,0) s (|w| sin phi cos phi e_L)
     const T magnitude = (3.0 * std::numbers::pi * fluid.viscosity * shape_.equivalent_diameter) * (f90 - f0) * c.s;
-    return {scaled(magnitude, lift_direction_sin_cos_slip(p.slip, c.inc)), c.re, outside_multi(c.inc.slip_norm, c.re, st.es)};
+    return {scaled(magnitude, lift_direction_sin_cos_slip(p.slip, c.inc)), c.re,
+            outside_multi(c.inc.slip_norm, c.re, st.es)};
   }
 
  private:
@@ -245,8 +250,8 @@ class SanjeeviMultiParticleTorque : public SanjeeviBase {
     const SolidsTerms<T> st(p.fluid_fraction);
     const double dv = shape_.equivalent_diameter;
     // T = 2 pi mu_f d_v^2 T_P,mag s |w| (sin phi cos phi e_T)
-    const T magnitude = (2.0 * std::numbers::pi * fluid.viscosity * dv * dv) * sanjeevi_torque_magnitude(c.re, c.ln_re, st, k_) *
-                        c.s * c.inc.slip_norm;
+    const T magnitude = (2.0 * std::numbers::pi * fluid.viscosity * dv * dv) *
+                        sanjeevi_torque_magnitude(c.re, c.ln_re, st, k_) * c.s * c.inc.slip_norm;
     return {scaled(magnitude, torque_direction_sin_cos(c.inc)), c.re, outside_multi(c.inc.slip_norm, c.re, st.es)};
   }
 

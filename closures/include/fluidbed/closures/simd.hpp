@@ -68,15 +68,25 @@ template <class D, class L>
 inline D exp(D x) {
   constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
   constexpr double kLog2e = 1.4426950408889634;
-  constexpr double kLn2Hi = 0.6931471803691238;     // 32 significant bits: n kLn2Hi is exact
+  constexpr double kLn2Hi = 0.6931471803691238;  // 32 significant bits: n kLn2Hi is exact
   constexpr double kLn2Lo = 1.9082149292705877e-10;
   const D t = x * kLog2e + kMagic;
   const D n = t - kMagic;  // round(x / ln2)
   const D r = (x - n * kLn2Hi) - n * kLn2Lo;
   // exp(r) = sum r^k / k!, k = 0..13, by Horner
-  constexpr double c[] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
-                          1.0 / 5040.0,      1.0 / 720.0,      1.0 / 120.0,     1.0 / 24.0,     1.0 / 6.0,
-                          0.5,               1.0,              1.0};
+  constexpr double c[] = {1.0 / 479001600.0,
+                          1.0 / 39916800.0,
+                          1.0 / 3628800.0,
+                          1.0 / 362880.0,
+                          1.0 / 40320.0,
+                          1.0 / 5040.0,
+                          1.0 / 720.0,
+                          1.0 / 120.0,
+                          1.0 / 24.0,
+                          1.0 / 6.0,
+                          0.5,
+                          1.0,
+                          1.0};
   D p = splat<D>(1.0 / 6227020800.0);
   for (double ck : c) p = simd::fma(p, r, splat<D>(ck));
   // 2^(n-1) from the exponent bits (n - 1 >= -1022 on the path used), times 2 at the end so that

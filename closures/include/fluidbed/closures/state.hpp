@@ -24,9 +24,9 @@ struct ParticleState {
 //! the voidage factor); reynolds is the Re the law used (the voidage model's input).
 template <class T>
 struct DragOutput {
-  T beta;                        //!< [kg/s]
-  T reynolds;                    //!< [-]
-  MaskOf<T> outside_validity;    //!< inputs outside the fit's range (evaluated anyway, never clamped)
+  T beta;                      //!< [kg/s]
+  T reynolds;                  //!< [-]
+  MaskOf<T> outside_validity;  //!< inputs outside the fit's range (evaluated anyway, never clamped)
 };
 
 //! Lift force [N] or torque [N m].

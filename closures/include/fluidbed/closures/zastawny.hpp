@@ -55,7 +55,8 @@ T zastawny_coefficient_from_logs(const T& ln_re, const T& ln_sin, const T& ln_co
 //! C(Re, a) [-] (Eq. 24 / 29) for Re > 0 and a in [0, pi/2] [rad], as printed (double only).
 inline double zastawny_coefficient(double re, double alpha, const ZastawnyCoefficients& k) {
   const auto& c = k.c;
-  return (c[0] / std::pow(re, c[1]) + c[2] / std::pow(re, c[3])) * std::pow(std::sin(alpha), c[4] + c[5] * std::pow(re, c[6])) *
+  return (c[0] / std::pow(re, c[1]) + c[2] / std::pow(re, c[3])) *
+         std::pow(std::sin(alpha), c[4] + c[5] * std::pow(re, c[6])) *
          std::pow(std::cos(alpha), c[7] + c[8] * std::pow(re, c[9]));
 }
 
