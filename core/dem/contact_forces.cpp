@@ -414,12 +414,7 @@ void compute_forces_dispatch(Engine::Impl& e, bool update) {
   template void compute_forces<ROD, RollingModel::ROLLING, true>(Engine::Impl&);  \
   template void compute_forces<ROD, RollingModel::ROLLING, false>(Engine::Impl&); \
   template void compute_forces_dispatch<ROD, RollingModel::ROLLING>(Engine::Impl&, bool);
-FLUIDBED_DEM_FORCES(false, none)
-FLUIDBED_DEM_FORCES(false, epsd2)
-FLUIDBED_DEM_FORCES(false, cdt)
-FLUIDBED_DEM_FORCES(true, none)
-FLUIDBED_DEM_FORCES(true, epsd2)
-FLUIDBED_DEM_FORCES(true, cdt)
+FLUIDBED_DEM_FOR_EACH_KERNEL(FLUIDBED_DEM_FORCES)
 #undef FLUIDBED_DEM_FORCES
 
 }  // namespace fluidbed::dem::detail

@@ -85,16 +85,16 @@ void compute_forces(Engine::Impl& e);
 template <bool Rod, RollingModel Rolling>
 void compute_forces_dispatch(Engine::Impl& e, bool update);
 
-#define FLUIDBED_DEM_FORCES(ROD, ROLLING)                                                \
+//! Every (rod, rolling model) pair the force pass is compiled for: X(ROD, ROLLING) for each. The
+//! kernels are instantiated once, in contact_forces.cpp, where they inline into the pass.
+#define FLUIDBED_DEM_FOR_EACH_KERNEL(X) \
+  X(false, none) X(false, epsd2) X(false, cdt) X(true, none) X(true, epsd2) X(true, cdt)
+
+#define FLUIDBED_DEM_FORCES_EXTERN(ROD, ROLLING)                                         \
   extern template void compute_forces<ROD, RollingModel::ROLLING, true>(Engine::Impl&);  \
   extern template void compute_forces<ROD, RollingModel::ROLLING, false>(Engine::Impl&); \
   extern template void compute_forces_dispatch<ROD, RollingModel::ROLLING>(Engine::Impl&, bool);
-FLUIDBED_DEM_FORCES(false, none)
-FLUIDBED_DEM_FORCES(false, epsd2)
-FLUIDBED_DEM_FORCES(false, cdt)
-FLUIDBED_DEM_FORCES(true, none)
-FLUIDBED_DEM_FORCES(true, epsd2)
-FLUIDBED_DEM_FORCES(true, cdt)
-#undef FLUIDBED_DEM_FORCES
+FLUIDBED_DEM_FOR_EACH_KERNEL(FLUIDBED_DEM_FORCES_EXTERN)
+#undef FLUIDBED_DEM_FORCES_EXTERN
 
 }  // namespace fluidbed::dem::detail
