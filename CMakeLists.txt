@@ -59,6 +59,7 @@ add_subdirectory(closures)
 add_subdirectory(plugins)
 add_subdirectory(core)
 add_subdirectory(tools)
+add_subdirectory(python)  # the Python package fluidbed over a C-ABI shim (docs/python.md)
 
 # --- Install and export: the package that plugins outside the tree build against -----------------
 # (plugins/template). `cmake --install` puts the command in bin/, the standard plugins in
