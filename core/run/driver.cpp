@@ -25,6 +25,7 @@
 #include "registry/registry.hpp"
 #include "run/initial_bed.hpp"
 #include "run/checkpoint.hpp"
+#include "run/stop_signals.hpp"
 
 namespace fluidbed::run {
 namespace {
@@ -41,7 +42,12 @@ struct Schedule {
   double dt = 0.0;
   std::int64_t coupling_every = 1;  //!< DEM steps per coupling step (1 without coupling stages)
   std::int64_t end_step = 0, series_every = 0, snapshot_every = 0, checkpoint_every = 0;
+  double checkpoint_wall_interval = 0.0;  //!< [s] of wall time; 0: off
 };
+
+//! How long a run stopped by a signal waits for a step at which its checkpoint keeps the run
+//! bit-identical (see Simulation::consistent) before it checkpoints at the next coupling step anyway.
+constexpr double stop_grace_s = 10.0;
 
 // An interval as a whole number of `unit` steps of dt (unit: DEM steps per coupling step).
 std::int64_t steps_of(const Case& c, const std::string& pointer, double dt, std::int64_t unit, ErrorList& errors) {
@@ -69,6 +75,8 @@ Schedule make_schedule(const Case& c, bool coupled) {
   s.series_every = steps_of(c, "/output/series_interval", s.dt, s.coupling_every, errors);
   s.snapshot_every = steps_of(c, "/output/snapshot_interval", s.dt, s.coupling_every, errors);
   s.checkpoint_every = steps_of(c, "/output/checkpoint_interval", s.dt, s.coupling_every, errors);
+  if (c.has("/output/checkpoint_wall_interval"))
+    s.checkpoint_wall_interval = c.number("/output/checkpoint_wall_interval");
   errors.throw_if_any();
   return s;
 }
@@ -196,6 +204,11 @@ class DemStepper {
     if (engine_) engine_->force_rebuild();
   }
   std::int64_t step_count() const { return engine_ ? engine_->step_count() : steps_; }
+  //! Neighbour-list rebuilds so far (0 without an engine).
+  std::int64_t rebuilds() const { return engine_ ? engine_->statistics().rebuilds : 0; }
+  //! Whether a checkpoint's forced rebuild changes what follows: not without particles, nor for a
+  //! frozen bed (no neighbour list).
+  bool rebuild_matters() const { return engine_ && !engine_->parameters().frozen; }
   double time() const { return engine_ ? engine_->time() : static_cast<double>(steps_) * dt_; }
   double kinetic_energy() const { return engine_ ? engine_->kinetic_energy() : 0.0; }
   double max_speed() const { return engine_ ? engine_->max_speed() : 0.0; }
@@ -305,7 +318,10 @@ class Simulation {
   }
 
   //! Runs from the current step to the end. On RunError writes the summary as "failed" and rethrows.
+  //! SIGTERM, SIGINT and SIGUSR1 (run/stop_signals.hpp, installed for the time loop) stop it at the
+  //! next consistent step (see consistent()): a checkpoint, summary.json with status "stopped".
   nlohmann::json run() {
+    const StopSignals signals;
     try {
       std::int64_t step = start_step_;
       if (!resumed_) {
@@ -316,23 +332,57 @@ class Simulation {
         checkpoint();
       } else {
         publish("running");
+        last_checkpoint_step_ = step;  // the checkpoint it resumed from
       }
       Progress progress(step * schedule_.dt, schedule_.end_step * schedule_.dt, terminal_);
       const std::int64_t sub = schedule_.coupling_every;
       const std::int64_t chunk = std::max<std::int64_t>(1, 100 / sub) * sub;  // DEM steps between progress checks
+      const bool wall_checkpoints = schedule_.checkpoint_wall_interval > 0.0;
+      auto wall_due = [&] {
+        return wall_checkpoints && seconds_since(last_checkpoint_wall_) >= schedule_.checkpoint_wall_interval;
+      };
+      std::optional<Clock::time_point> stop_noticed;
       while (step < schedule_.end_step) {
+        // A step boundary (the end of a coupling step): a stop or a wall-time checkpoint waits for
+        // one at which the checkpoint leaves the run bit-identical.
+        if (const int sig = stop_signal(); sig != 0) {
+          if (!stop_noticed) {
+            stop_noticed = Clock::now();
+            progress.finish();
+            spdlog::warn(
+                "received {} at t = {} s (step {}): stopping at the next step where a checkpoint keeps the run "
+                "bit-identical",
+                stop_signal_name(sig), printf_g(dem_.time()), step);
+          }
+          const bool late = seconds_since(*stop_noticed) >= stop_grace_s;
+          if (consistent(step) || late) {
+            if (!consistent(step))
+              spdlog::warn(
+                  "no step with a fresh neighbour list within {} s of wall time: checkpointing at t = {} s anyway; "
+                  "the resumed run will differ from an uninterrupted one in the last bits",
+                  printf_g(stop_grace_s), printf_g(dem_.time()));
+            return stop(sig);
+          }
+        }
+        if (wall_due() && consistent(step) && last_checkpoint_step_ != step) {
+          checkpoint();
+          spdlog::info("checkpoint by wall time (every {} s of wall time) at t = {} s (step {})",
+                       printf_g(schedule_.checkpoint_wall_interval), printf_g(dem_.time()), step);
+        }
+        // While a stop or a wall-time checkpoint waits, one coupling step at a time.
+        const bool waiting = stop_signal() != 0 || wall_due();
         // Every event falls on a multiple of `sub`, so [step, next) is whole coupling steps.
-        const std::int64_t next =
-            std::min({next_multiple(step, schedule_.series_every), next_multiple(step, schedule_.snapshot_every),
-                      next_multiple(step, schedule_.checkpoint_every), schedule_.end_step, step + chunk});
+        const std::int64_t next = std::min(
+            {next_multiple(step, schedule_.series_every), next_multiple(step, schedule_.snapshot_every),
+             next_multiple(step, schedule_.checkpoint_every), schedule_.end_step, step + (waiting ? sub : chunk)});
         if (stages_.empty()) {
           const auto t0 = Clock::now();
-          dem_.step(next - step);
+          step_dem(next - step);
           stage_.dem += seconds_since(t0);
         } else {
           for (std::int64_t k = step; k < next; k += sub) {
             const auto t0 = Clock::now();
-            dem_.step(sub);
+            step_dem(sub);
             stage_.dem += seconds_since(t0);
             for (std::size_t i = 0; i < stages_.size(); ++i) {
               const auto t1 = Clock::now();
@@ -373,6 +423,35 @@ class Simulation {
   }
 
   static std::int64_t next_multiple(std::int64_t step, std::int64_t every) { return (step / every + 1) * every; }
+
+  //! `count` DEM steps, the last one on its own, to see whether it rebuilt the neighbour list.
+  void step_dem(std::int64_t count) {
+    dem_.step(count - 1);
+    const std::int64_t before = dem_.rebuilds();
+    dem_.step(1);
+    rebuilt_last_step_ = dem_.rebuilds() != before;
+  }
+
+  //! Whether a checkpoint at this step boundary keeps the run bit-identical to an uninterrupted
+  //! one. A checkpoint rebuilds the neighbour list (the resumed run rebuilds it when it starts, and
+  //! the list's cell order decides the order of the force sums), so it may fall only where the
+  //! uninterrupted run has that list too: at a scheduled checkpoint, or right after a DEM step that
+  //! rebuilt it (a rebuild depends only on the state, so rebuilding again changes nothing); or in
+  //! a run without a neighbour list.
+  bool consistent(std::int64_t step) const {
+    return step == last_checkpoint_step_ || rebuilt_last_step_ || !dem_.rebuild_matters();
+  }
+
+  //! Stops on signal `sig` at the current step: the checkpoint (unless one was written here) and
+  //! summary.json with status "stopped".
+  nlohmann::json stop(int sig) {
+    if (last_checkpoint_step_ != dem_.step_count()) checkpoint();
+    stopped_by_ = stop_signal_name(sig);
+    nlohmann::json s = publish("stopped");
+    spdlog::warn("stopped by {} at t = {} s (step {}): checkpoint written; continue with fluidbed run --resume {}",
+                 stopped_by_, printf_g(dem_.time()), dem_.step_count(), out_.dir().string());
+    return s;
+  }
 
   std::int64_t count_outside() const {
     const Vec3 L = params_.domain;
@@ -473,6 +552,8 @@ class Simulation {
       }
     });
     stage_.checkpoint += seconds_since(t0);
+    last_checkpoint_step_ = cp.step;
+    last_checkpoint_wall_ = Clock::now();
     spdlog::debug("checkpoint at t = {} s (step {})", printf_g(cp.time), cp.step);
   }
 
@@ -481,6 +562,7 @@ class Simulation {
     const double t = dem_.time();
     s["status"] = status;
     if (!error.empty()) s["error"] = error;
+    if (status == "stopped") s["stop_signal"] = stopped_by_;
     s["simulated_time_s"] = t;
     s["end_time_s"] = schedule_.end_step * schedule_.dt;
     s["steps"] = dem_.step_count();
@@ -560,6 +642,10 @@ class Simulation {
   std::int64_t start_step_ = 0;
   bool resumed_ = false;  // the events at start_step_ were handled before the checkpoint
   int resumes_ = 0;
+  std::int64_t last_checkpoint_step_ = -1;
+  Clock::time_point last_checkpoint_wall_ = Clock::now();
+  bool rebuilt_last_step_ = false;  // the last DEM step rebuilt the neighbour list
+  std::string stopped_by_;          // the signal that stopped the run ("SIGTERM", ...)
 };
 
 // The merged case as the results folder keeps it: path-valued keys resolved to absolute paths, so
@@ -665,6 +751,7 @@ RunResult run_case(const RunOptions& options) {
   sim.declare_series();
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
+  if (result.stopped()) return result;
   spdlog::info("finished: {} s simulated in {} s wall; results in {}",
                printf_g(result.summary["simulated_time_s"].get<double>()),
                printf_g(result.summary["wall_time_s"].get<double>()), dir.string());
@@ -758,6 +845,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   sim.restore(cp);
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
+  if (result.stopped()) return result;
   spdlog::info("finished: {} s simulated; results in {}", printf_g(result.summary["simulated_time_s"].get<double>()),
                dir.string());
   warn_outside_validity(result.summary);

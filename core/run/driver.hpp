@@ -39,10 +39,20 @@ struct RunOptions {
 struct RunResult {
   std::filesystem::path dir;
   nlohmann::json summary;
+  //! Stopped by SIGTERM, SIGINT or SIGUSR1 (summary status "stopped", `fluidbed run` exits 3).
+  bool stopped() const { return summary.value("status", "") == "stopped"; }
 };
 
 //! `fluidbed run CASE`. Throws InputError for a bad case, a results folder in use or a bad bed
 //! file (before any work), RunError for a failure while running (summary.json then says "failed").
+//!
+//! Signals: for the time loop (not the set-up before it: a bed being generated stops as before)
+//! SIGTERM, SIGINT and SIGUSR1 stop the run (run/stop_signals.hpp): at the next end of a coupling
+//! step where a checkpoint keeps the run bit-identical (a scheduled checkpoint, or a DEM step that
+//! rebuilt the neighbour list; after 10 s of wall time at the next coupling step anyway), it writes
+//! the checkpoint, summary.json with status "stopped" and stop_signal, and returns (stopped()).
+//! `--resume` then continues bit-identically. /output/checkpoint_wall_interval checkpoints by wall
+//! time at such steps too, so that it never changes the results.
 RunResult run_case(const RunOptions& options);
 
 //! `fluidbed run --resume DIR [--set /time/end=T]`: continues from DIR/checkpoint.h5. `threads`
