@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -137,6 +138,54 @@ TEST_CASE("version and usage") {
         "error: fluidbed: unknown command 'modles' (did you mean 'models'?); valid commands: "
         "--version, models, check, run, closure, bench, mixing, compare");
   CHECK(bad_input({"closure", "evl"}) == "error: fluidbed closure: unknown subcommand 'evl'; valid: eval, bench");
+}
+
+TEST_CASE("--help and -h on every subcommand that fluidbed --help lists: usage, options, example, exit 0") {
+  const Result top = run({"--help"});
+  REQUIRE(top.rc == 0);
+  CHECK(top.err.empty());
+  // The subcommands: the leading lower-case words of the usage's indented lines ("  closure eval --family ...").
+  std::vector<std::vector<std::string>> commands;
+  std::stringstream lines(top.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  ", 0) != 0) continue;
+    std::stringstream words(line);
+    std::vector<std::string> command;
+    for (std::string w; words >> w;) {
+      if (w.empty() || !std::all_of(w.begin(), w.end(), [](char c) { return c >= 'a' && c <= 'z'; })) break;
+      command.push_back(w);
+    }
+    if (!command.empty()) commands.push_back(command);
+  }
+  std::vector<std::string> names;
+  for (const auto& c : commands) {
+    std::string n;
+    for (const auto& w : c) n += (n.empty() ? "" : " ") + w;
+    names.push_back(n);
+  }
+  CHECK(names == std::vector<std::string>{"models", "check", "run", "closure eval", "closure bench", "bench dem",
+                                          "mixing", "compare"});
+  for (const auto& command : commands) {
+    for (const char* flag : {"--help", "-h"}) {
+      std::vector<std::string> args = command;
+      args.push_back(flag);
+      const Result r = run(args);
+      INFO(names[&command - commands.data()] << " " << flag << "\nstdout: " << r.out << "\nstderr: " << r.err);
+      CHECK(r.rc == 0);
+      CHECK(r.err.empty());
+      CHECK_THAT(r.out, Catch::StartsWith("usage: fluidbed " + names[&command - commands.data()]));
+      CHECK_THAT(r.out, Catch::Contains("\noptions:\n"));
+      CHECK_THAT(r.out, Catch::Contains("  -h, --help"));
+      CHECK_THAT(r.out, Catch::Contains("\nexample:\n  fluidbed " + names[&command - commands.data()]));
+    }
+  }
+  // --help wins over everything else on the line, and the help lists exactly the options the parser takes.
+  const Result help = run({"run", "nowhere.json", "--threads", "0", "--help"});
+  CHECK(help.rc == 0);
+  CHECK_THAT(help.out, Catch::Contains("  --resume DIR "));
+  CHECK_THAT(help.out, Catch::Contains("3 stopped by a signal"));
+  CHECK_THAT(bad_input({"run", "x.json", "--hlep"}), Catch::Contains("(did you mean '--help'?)"));
+  CHECK(run({"closure", "--help"}).rc == 0);
 }
 
 TEST_CASE("models --json: an array of model objects on stdout, nothing on stderr") {

@@ -1,5 +1,6 @@
 #include "args.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -9,14 +10,46 @@
 
 namespace fluidbed::cli {
 
+std::string ArgSpec::help() const {
+  std::string text;
+  std::size_t start = 0;
+  const std::string sep = " | fluidbed ";
+  for (bool first = true;; first = false) {  // one line per form of the synopsis
+    const std::size_t bar = usage.find(sep, start);
+    text += (first ? "usage: " : "       ") + usage.substr(start, bar == std::string::npos ? bar : bar - start) + "\n";
+    if (bar == std::string::npos) break;
+    start = bar + 3;
+  }
+  if (!description.empty()) text += "\n" + description + "\n";
+  if (!positionals.empty()) text += "\narguments:\n" + positionals;
+  text += "\noptions:\n";
+  std::vector<std::pair<std::string, std::string>> lines;
+  for (const auto& o : options) lines.emplace_back(o.name + (o.value.empty() ? "" : " " + o.value), o.help);
+  lines.emplace_back("-h, --help", "print this help and exit");
+  std::size_t width = 0;
+  for (const auto& [left, right] : lines) width = std::max(width, left.size());
+  for (const auto& [left, right] : lines)
+    text += "  " + left + std::string(width + 2 - left.size(), ' ') + right + "\n";
+  if (!example.empty()) text += "\nexample:\n  " + example + "\n";
+  if (!exit_status.empty()) text += "\nexit status: " + exit_status + "\n";
+  return text;
+}
+
 Args::Args(const ArgSpec& spec, const std::vector<std::string>& tokens) : command_(spec.command) {
-  auto known = [&] {
-    std::vector<std::string> all(spec.value_options.begin(), spec.value_options.end());
-    all.insert(all.end(), spec.flag_options.begin(), spec.flag_options.end());
+  auto find = [&](const std::string& name) -> const OptionSpec* {
+    for (const auto& o : spec.options)
+      if (o.name == name) return &o;
+    return nullptr;
+  };
+  auto known = [&] {  // sorted, as the messages list them
+    std::vector<std::string> all;
+    for (const auto& o : spec.options) all.push_back(o.name);
+    std::sort(all.begin(), all.end());
     return all;
   };
   for (std::size_t i = 0; i < tokens.size(); ++i) {
     const std::string& t = tokens[i];
+    if (t == "--help" || t == "-h") throw HelpRequested{spec.help()};
     if (t.size() > 2 && t.rfind("--", 0) == 0) {
       std::string name = t, value;
       bool inline_value = false;
@@ -25,7 +58,8 @@ Args::Args(const ArgSpec& spec, const std::vector<std::string>& tokens) : comman
         value = t.substr(eq + 1);
         inline_value = true;
       }
-      if (spec.value_options.count(name)) {
+      const OptionSpec* option = find(name);
+      if (option && !option->value.empty()) {
         if (!inline_value) {
           if (i + 1 >= tokens.size())
             throw InputError("fluidbed " + command_ + ": option " + name + " needs a value; usage: " + spec.usage);
@@ -33,11 +67,13 @@ Args::Args(const ArgSpec& spec, const std::vector<std::string>& tokens) : comman
         }
         values_.emplace(name, value);
         ordered_.emplace_back(name, value);
-      } else if (spec.flag_options.count(name) && !inline_value) {
+      } else if (option && !inline_value) {
         flags_.insert(name);
       } else {
         const auto all = known();
-        const std::string guess = closest_match(name, all);
+        std::vector<std::string> candidates = all;
+        candidates.push_back("--help");
+        const std::string guess = closest_match(name, candidates);
         throw InputError("fluidbed " + command_ + ": unknown option '" + name + "'" +
                          (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                          "; valid options: " + (all.empty() ? std::string("none") : join(all)));

@@ -13,19 +13,39 @@
 
 namespace fluidbed::cli {
 
+//! One option of a subcommand: what the parser accepts and the line the help prints.
+struct OptionSpec {
+  std::string name;   //!< "--out"
+  std::string value;  //!< what it takes, "DIR"; empty for a flag
+  std::string help;   //!< one line
+};
+
+//! A subcommand's arguments and its help, in one place: the parser accepts exactly the options the
+//! help lists. `--help` and `-h` are accepted by every subcommand (Args throws HelpRequested).
 struct ArgSpec {
-  std::string command;                  //!< "closure eval", for messages
-  std::set<std::string> value_options;  //!< e.g. {"--out", "--set", "--threads"}
-  std::set<std::string> flag_options;   //!< e.g. {"--json"}
+  std::string command;  //!< "closure eval", for messages
+  std::vector<OptionSpec> options;
   std::size_t min_positional = 0;
   std::size_t max_positional = 0;
-  std::string usage;  //!< one line, shown with usage errors
+  std::string usage;        //!< the synopsis: one line, or lines separated by " | " forms; shown with usage errors
+  std::string description;  //!< what it does, a line or two (help only)
+  std::string positionals;  //!< the positional arguments, "CASE.json   the case file" lines (help only)
+  std::string example;      //!< one command line (help only)
+  std::string exit_status = "0 success, 1 a failure while running, 2 bad input";
+
+  //! The help text: usage, description, arguments, options (one line each), example, exit status.
+  std::string help() const;
+};
+
+//! Thrown by Args for --help or -h: main() prints `text` on stdout and exits 0.
+struct HelpRequested {
+  std::string text;
 };
 
 class Args {
  public:
   //! Parses tokens (after the subcommand words). Throws InputError on unknown options, missing values,
-  //! or the wrong number of positional arguments.
+  //! or the wrong number of positional arguments; HelpRequested for --help or -h.
   Args(const ArgSpec& spec, const std::vector<std::string>& tokens);
 
   const std::vector<std::string>& positional() const { return positional_; }

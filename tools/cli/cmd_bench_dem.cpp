@@ -12,11 +12,19 @@ namespace fluidbed::cli {
 int cmd_bench_dem(const Tokens& tokens) {
   const ArgSpec spec{
       "bench dem",
-      {"--shape", "--state", "--threads", "--steps", "--cache"},
-      {"--json"},
+      {{"--shape", "sphere|ar4", "spheres, or spherocylinders of aspect ratio 4 (required)"},
+       {"--state", "dense|agitated", "the settled bed, or the bed with random velocities (required)"},
+       {"--threads", "N", "OpenMP threads (default OMP_NUM_THREADS, else the cores)"},
+       {"--steps", "K", "DEM steps timed (default 10000)"},
+       {"--cache", "DIR", "folder of the settled beds (made once, then reused)"},
+       {"--json", "", "one JSON object on stdout (us_per_particle_step, steps, threads, ...)"}},
       0,
       0,
-      "fluidbed bench dem --shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--cache DIR] [--json]"};
+      "fluidbed bench dem --shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--cache DIR] [--json]",
+      "Times the DEM on the paper's bed of 32,500 particles with the LIGGGHTS anchor's contact parameters\n"
+      "(docs/dem.md).",
+      "",
+      "fluidbed bench dem --shape sphere --state dense --threads 2 --steps 2000"};
   const Args args(spec, tokens);
   dem::BenchmarkOptions o;
   o.shape = args.required("--shape");

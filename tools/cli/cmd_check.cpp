@@ -12,12 +12,18 @@ namespace fluidbed::cli {
 
 int cmd_check(const Tokens& tokens) {
   const ArgSpec spec{"check",
-                     {"--set"},
-                     {"--print-merged", "--print-reference", "--print-schema"},
+                     {{"--set", "/json/pointer=value", "override one case key (repeatable)"},
+                      {"--print-merged", "", "print the merged case (extends, overrides, every default) as JSON"},
+                      {"--print-reference", "", "print the case-key reference (Markdown, docs/case-reference.md)"},
+                      {"--print-schema", "", "print the case schema (JSON)"}},
                      0,
                      1,
                      "fluidbed check CASE.json [--set /json/pointer=value ...] [--print-merged] | "
-                     "fluidbed check --print-reference | --print-schema"};
+                     "fluidbed check --print-reference | --print-schema",
+                     "Validates a case and prints nothing but its errors (every one at once) unless asked to.",
+                     "  CASE.json  the case file\n",
+                     "fluidbed check cases/mema2020/ar4_mp.json --set /fluid/inlet/u_over_umf=2.0",
+                     "0 valid, 2 invalid (one error: line per problem)"};
   const Args args(spec, tokens);
   if (args.flag("--print-reference") || args.flag("--print-schema")) {
     if (!args.positional().empty() || args.flag("--print-merged") || args.has("--set") ||

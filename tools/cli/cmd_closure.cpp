@@ -81,15 +81,29 @@ void require_finite(const double* v, int n, const ModelInfo& m, const std::strin
 
 int cmd_closure_eval(const Tokens& tokens) {
   const std::string cmd = "closure eval";
-  const ArgSpec spec{cmd,
-                     {"--family", "--model", "--param", "--shape", "--rho-f", "--mu-f", "--slip", "--axis",
-                      "--fluid-fraction", "--re"},
-                     {},
-                     0,
-                     0,
-                     "fluidbed closure eval --family F --model NAME [--param key=value ...] --shape sphere:D | "
-                     "spherocylinder:D:L --rho-f RHO --mu-f MU --slip X,Y,Z --axis X,Y,Z --fluid-fraction EPS "
-                     "[--re RE (voidage only)]"};
+  const ArgSpec spec{
+      cmd,
+      {{"--family", "F", "drag, lift, torque or voidage (required)"},
+       {"--model", "NAME", "the model's registered name (fluidbed models)"},
+       {"--param", "key=value", "a model parameter (repeatable)"},
+       {"--shape", "sphere:D|spherocylinder:D:L", "diameter D and total tip-to-tip length L [m]"},
+       {"--rho-f", "RHO", "gas density [kg/m^3]"},
+       {"--mu-f", "MU", "gas dynamic viscosity [Pa s]"},
+       {"--slip", "X,Y,Z", "slip velocity u_f - v_p [m/s]"},
+       {"--axis", "X,Y,Z", "particle axis (spherocylinders; normalised)"},
+       {"--fluid-fraction", "EPS", "local fluid fraction"},
+       {"--re", "RE", "particle Reynolds number (voidage only)"}},
+      0,
+      0,
+      "fluidbed closure eval --family F --model NAME [--param key=value ...] --shape sphere:D | "
+      "spherocylinder:D:L --rho-f RHO --mu-f MU --slip X,Y,Z --axis X,Y,Z --fluid-fraction EPS "
+      "[--re RE (voidage only)]",
+      "Evaluates one closure at one particle state (drag composed with its voidage model) and prints one\n"
+      "JSON object: family, model, re, angle_deg, params, and beta/force, force, torque or factor.",
+      "",
+      "fluidbed closure eval --family drag --model sanjeevi_padding_mp --shape spherocylinder:0.003:0.012 "
+      "--rho-f 1.2 --mu-f 1.568e-5 --slip 0,0,1 --axis 1,0,1 --fluid-fraction 0.6",
+      "0 success, 1 the model returned an error or a non-finite value, 2 bad input"};
   const Args args(spec, tokens);
   const Family family = required_family(args, cmd);
   const std::string name = args.required("--model");
@@ -360,12 +374,19 @@ std::optional<Item> make_set(const ModelRegistry& registry, const std::string& n
 int cmd_closure_bench(const Tokens& tokens) {
   const std::string cmd = "closure bench";
   const ArgSpec spec{cmd,
-                     {"--family", "--model", "--n", "--threads", "--seconds"},
-                     {"--json"},
+                     {{"--family", "F", "only the models of this family"},
+                      {"--model", "NAME|mp_set|sp_set", "one model, or the MP / SP closure set (drag, lift, torque)"},
+                      {"--n", "N", "particles per batch (default 1000 and 1000000)"},
+                      {"--threads", "T", "threads (default 1 and 2)"},
+                      {"--seconds", "S", "wall time per measurement round [s] (default 0.1)"},
+                      {"--json", "", "the timings as JSON on stdout"}},
                      0,
                      0,
                      "fluidbed closure bench [--family F] [--model NAME|mp_set|sp_set] [--n N] [--threads T] "
-                     "[--seconds S] [--json]"};
+                     "[--seconds S] [--json]",
+                     "Times the registered closure models in ns per particle (closures/README.md).",
+                     "",
+                     "fluidbed closure bench --family drag --n 100000 --threads 1"};
   const Args args(spec, tokens);
   std::optional<Family> family;
   if (args.has("--family")) family = required_family(args, cmd);

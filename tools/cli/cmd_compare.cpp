@@ -5,7 +5,8 @@
 // OUT/compare.json) and the plots (OUT/plots/, tools/plots/plot_sweep.py with /usr/bin/python3),
 // and prints the Markdown table on stdout. --report runs nothing: the table and plots of what the
 // folders hold now (a sweep in progress, or one stopped to be resumed later). Exit status: 0 every run finished, 1 some did not (the
-// table says which and why), 2 a bad sweep file or usage.
+// table says which and why), 2 a bad sweep file or usage, 3 stopped by SIGINT, SIGTERM or SIGUSR1
+// (passed on to the running runs, which checkpoint; the same command resumes them).
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -95,11 +96,22 @@ int make_plots(const fs::path& exe, const fs::path& out) {
 int cmd_compare(const Tokens& tokens) {
   const ArgSpec spec{
       "compare",
-      {"--out", "--jobs", "--threads"},
-      {"--dry-run", "--report", "--no-plots"},
+      {{"--out", "DIR", "the sweep's folder (default runs/<sweep name>)"},
+       {"--jobs", "J", "runs at a time (default 1)"},
+       {"--threads", "T", "threads per run (default the cores / J)"},
+       {"--dry-run", "", "print what would be run, resumed or skipped, and check every case; run nothing"},
+       {"--report", "", "the table and plots of what the folders hold now; run nothing"},
+       {"--no-plots", "", "skip the figures (tools/plots/plot_sweep.py)"}},
       1,
       1,
-      "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]"};
+      "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]",
+      "Runs the runs of a sweep file as separate `fluidbed run` processes, skipping finished ones and\n"
+      "resuming stopped ones; writes the table and plots and prints the table (docs/study.md).\n"
+      "SIGINT, SIGTERM and SIGUSR1 are passed on to the running runs, which checkpoint (exit 3).",
+      "  SWEEP.json  the sweep file\n",
+      "fluidbed compare cases/mema2020/sweep.json --jobs 2",
+      "0 every run finished, 1 some did not (the table says which and why), 2 a bad sweep file or usage,\n"
+      "3 stopped by a signal (the runs checkpointed; the same command resumes them)"};
   const Args args(spec, tokens);
   const long jobs = args.integer("--jobs", 1);
   if (jobs < 1 || jobs > 1024)
@@ -161,7 +173,10 @@ int cmd_compare(const Tokens& tokens) {
     }
   }
   std::cout << sweep::table_markdown(s, out, rows);
-  if (sweep::interrupted()) spdlog::warn("compare: interrupted; run the same command again to continue the sweep");
+  if (sweep::interrupted()) {
+    spdlog::warn("compare: stopped by a signal; run the same command again to continue the sweep");
+    return 3;
+  }
   return rc;
 }
 

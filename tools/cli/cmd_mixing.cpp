@@ -42,7 +42,16 @@ nlohmann::json optional_number(const std::optional<double>& v) {
 }  // namespace
 
 int cmd_mixing(const Tokens& tokens) {
-  const ArgSpec spec{"mixing", {"--grid", "--csv"}, {}, 1, 1, "fluidbed mixing RESULTS [--grid NX,NY,NZ] [--csv FILE]"};
+  const ArgSpec spec{"mixing",
+                     {{"--grid", "NX,NY,NZ", "the mixing grid (default the run's, else the paper's 5,5,35)"},
+                      {"--csv", "FILE", "also write the per-snapshot table as CSV"}},
+                     1,
+                     1,
+                     "fluidbed mixing RESULTS [--grid NX,NY,NZ] [--csv FILE]",
+                     "Recomputes the mixing entropy, t95 and Lacey index from results.h5 at the snapshot times;\n"
+                     "prints one JSON object (docs/outputs.md).",
+                     "  RESULTS  a results folder or its results.h5\n",
+                     "fluidbed mixing runs/ar4_mp --grid 5,5,35 --csv mixing.csv"};
   const Args args(spec, tokens);
   std::filesystem::path file = args.positional()[0];
   std::error_code ec;

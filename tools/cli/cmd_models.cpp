@@ -40,8 +40,16 @@ std::string parameter_line(const nlohmann::json& p) {
 }  // namespace
 
 int cmd_models(const Tokens& tokens) {
-  const ArgSpec spec{
-      "models", {"--family"}, {"--json"}, 0, 0, "fluidbed models [--family drag|lift|torque|voidage] [--json]"};
+  const ArgSpec spec{"models",
+                     {{"--family", "drag|lift|torque|voidage", "only the models of this family"},
+                      {"--json", "", "an array of model objects (family, name, origin, ..., parameters) on stdout"}},
+                     0,
+                     0,
+                     "fluidbed models [--family drag|lift|torque|voidage] [--json]",
+                     "Lists the registered closure models and their parameters.",
+                     "",
+                     "fluidbed models --family drag --json",
+                     "0 success, 2 bad input (or a plugin that does not load)"};
   const Args args(spec, tokens);
   const auto family = family_option(args, "models");
   const ModelRegistry& registry = plugin_registry();

@@ -1,5 +1,6 @@
 // `fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N]`
 // `fluidbed run --resume DIR [--threads N] [--set /time/end=T]`               (docs/design.md §4)
+// Exit status 0 finished, 1 failed while running, 2 bad input, 3 stopped by a signal (resumable).
 #include <cmath>
 #include <cstdlib>
 
@@ -11,13 +12,21 @@
 namespace fluidbed::cli {
 
 int cmd_run(const Tokens& tokens) {
-  const ArgSpec spec{"run",
-                     {"--out", "--set", "--threads", "--resume"},
-                     {},
-                     0,
-                     1,
-                     "fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N] | "
-                     "fluidbed run --resume DIR [--threads N] [--set /time/end=T]"};
+  const ArgSpec spec{
+      "run",
+      {{"--out", "DIR", "the results folder (default runs/<case file name without .json>)"},
+       {"--set", "/json/pointer=value", "override one case key (repeatable); with --resume only /time/end=T"},
+       {"--threads", "N", "OpenMP threads (default OMP_NUM_THREADS, else the cores; --resume: the run's own)"},
+       {"--resume", "DIR", "continue the run in DIR from its last checkpoint (bit-identical on the same threads)"}},
+      0,
+      1,
+      "fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N] | "
+      "fluidbed run --resume DIR [--threads N] [--set /time/end=T]",
+      "Runs a case into a results folder (docs/outputs.md), or continues one. SIGTERM, SIGINT and SIGUSR1\n"
+      "write a checkpoint and stop the run (exit 3); --resume continues it.",
+      "  CASE.json  the case file (docs/case-reference.md)\n",
+      "fluidbed run cases/demo/demo.json --out runs/demo --threads 2",
+      "0 finished, 1 a failure while running, 2 bad input, 3 stopped by a signal (checkpoint written, resumable)"};
   const Args args(spec, tokens);
   std::optional<int> threads;
   if (args.has("--threads")) {
@@ -49,8 +58,7 @@ int cmd_run(const Tokens& tokens) {
         throw InputError("fluidbed run --resume: --set " + set + ": expected a number of seconds");
       new_end = t;
     }
-    run::resume_run(*args.value("--resume"), threads, command_line, {}, {}, new_end);
-    return 0;
+    return run::resume_run(*args.value("--resume"), threads, command_line, {}, {}, new_end).stopped() ? 3 : 0;
   }
   if (args.positional().size() != 1) throw InputError("fluidbed run: expected a case file; usage: " + spec.usage);
   run::RunOptions options;
@@ -59,8 +67,7 @@ int cmd_run(const Tokens& tokens) {
   if (auto out = args.value("--out")) options.out = *out;
   options.threads = threads;
   options.command_line = command_line;
-  run::run_case(options);
-  return 0;
+  return run::run_case(options).stopped() ? 3 : 0;
 }
 
 }  // namespace fluidbed::cli

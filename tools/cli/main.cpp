@@ -1,5 +1,6 @@
 // `fluidbed`: the command-line entry point. Dispatches to the subcommands of commands.hpp and maps
-// errors to exit codes (docs/design.md §4): 0 success, 1 failure while running, 2 bad input.
+// errors to exit codes (docs/design.md §4): 0 success, 1 failure while running, 2 bad input, 3 stopped
+// by a signal (run, compare: checkpoint written, resumable).
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "commands.hpp"
 #include "common/build_info.hpp"
 #include "common/errors.hpp"
@@ -21,20 +23,38 @@ namespace fluidbed::cli {
 
 namespace {
 
-const char* kUsage =
-    "usage: fluidbed <command> [options]\n"
-    "  --version                         print the version\n"
-    "  models [--family F] [--json]      list the registered closure models\n"
-    "  check CASE.json                   validate a case\n"
-    "  run CASE.json [--out DIR] [--set /ptr=value ...] [--threads N] | run --resume DIR\n"
-    "  closure eval --family F --model NAME ...   evaluate one closure at one state\n"
-    "  closure bench [--family F] [--model NAME] [--n N] [--threads T] [--json]\n"
-    "  bench dem --shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--json]\n"
-    "  mixing RESULTS [--grid NX,NY,NZ] [--csv FILE]\n"
-    "  compare SWEEP.json [--out DIR] [--jobs J]\n"
-    "common options: --log-level trace|debug|info|warn|error|off (default info)\n";
-
 using Command = std::function<int(const Tokens&)>;
+
+//! The subcommands: the usage lists them, dispatch() runs them; each takes --help (tools/cli/args.hpp).
+struct Subcommand {
+  std::string name;      //!< one or two words
+  std::string synopsis;  //!< after the name, for the usage
+  Command run;
+};
+
+const std::vector<Subcommand>& subcommands() {
+  static const std::vector<Subcommand> list{
+      {"models", "[--family F] [--json]      list the registered closure models", cmd_models},
+      {"check", "CASE.json                   validate a case", cmd_check},
+      {"run", "CASE.json [--out DIR] [--set /ptr=value ...] [--threads N] | run --resume DIR", cmd_run},
+      {"closure eval", "--family F --model NAME ...   evaluate one closure at one state", cmd_closure_eval},
+      {"closure bench", "[--family F] [--model NAME] [--n N] [--threads T] [--json]", cmd_closure_bench},
+      {"bench dem", "--shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--json]", cmd_bench_dem},
+      {"mixing", "RESULTS [--grid NX,NY,NZ] [--csv FILE]", cmd_mixing},
+      {"compare", "SWEEP.json [--out DIR] [--jobs J]", cmd_compare},
+  };
+  return list;
+}
+
+std::string usage() {
+  std::string u =
+      "usage: fluidbed <command> [options]      (fluidbed <command> --help: its options)\n"
+      "  --version                         print the version\n";
+  for (const auto& c : subcommands()) u += "  " + c.name + " " + c.synopsis + "\n";
+  u += "common options: --log-level trace|debug|info|warn|error|off (default info)\n";
+  u += "exit status: 0 success, 1 a failure while running, 2 bad input, 3 stopped by a signal (resumable)\n";
+  return u;
+}
 
 int dispatch(std::vector<std::string> argv) {
   // --log-level is accepted anywhere and removed before the subcommand parses its options.
@@ -62,7 +82,7 @@ int dispatch(std::vector<std::string> argv) {
   log::init(level);
 
   if (argv.empty()) {
-    std::cerr << kUsage;
+    std::cerr << usage();
     return 2;
   }
   const std::string first = argv[0];
@@ -71,27 +91,31 @@ int dispatch(std::vector<std::string> argv) {
     return 0;
   }
   if (first == "--help" || first == "-h" || first == "help") {
-    std::cout << kUsage;
+    std::cout << usage();
     return 0;
   }
 
   // Two-word commands first ("closure eval", "bench dem"), then one-word ones.
-  const std::map<std::string, Command> two{
-      {"closure eval", cmd_closure_eval}, {"closure bench", cmd_closure_bench}, {"bench dem", cmd_bench_dem}};
-  const std::map<std::string, Command> one{
-      {"models", cmd_models}, {"check", cmd_check}, {"run", cmd_run}, {"mixing", cmd_mixing}, {"compare", cmd_compare}};
-  if (argv.size() >= 2) {
-    if (auto it = two.find(first + " " + argv[1]); it != two.end())
-      return it->second(Tokens(argv.begin() + 2, argv.end()));
-  }
-  if (auto it = one.find(first); it != one.end()) return it->second(Tokens(argv.begin() + 1, argv.end()));
+  for (const auto& c : subcommands())
+    if (argv.size() >= 2 && c.name == first + " " + argv[1]) return c.run(Tokens(argv.begin() + 2, argv.end()));
+  for (const auto& c : subcommands())
+    if (c.name == first) return c.run(Tokens(argv.begin() + 1, argv.end()));
 
-  if (first == "closure" || first == "bench") {
-    const std::string sub = argv.size() >= 2 ? argv[1] : std::string("<missing>");
-    const std::string valid = first == "closure" ? "eval, bench" : "dem";
-    throw InputError("fluidbed " + first + ": unknown subcommand '" + sub + "'; valid: " + valid);
+  std::vector<std::string> names{"--version"}, groups;
+  for (const auto& c : subcommands()) {
+    const std::string word = c.name.substr(0, c.name.find(' '));
+    if (std::find(names.begin(), names.end(), word) == names.end()) names.push_back(word);
+    if (word == first && c.name != word) groups.push_back(c.name.substr(word.size() + 1));
   }
-  std::vector<std::string> names{"--version", "models", "check", "run", "closure", "bench", "mixing", "compare"};
+  if (!groups.empty()) {
+    const std::string sub = argv.size() >= 2 ? argv[1] : std::string("<missing>");
+    if (sub == "--help" || sub == "-h") {
+      for (const auto& c : subcommands())
+        if (c.name.rfind(first + " ", 0) == 0) std::cout << "usage: fluidbed " << c.name << " " << c.synopsis << "\n";
+      return 0;
+    }
+    throw InputError("fluidbed " + first + ": unknown subcommand '" + sub + "'; valid: " + join(groups));
+  }
   const std::string guess = closest_match(first, names);
   throw InputError("fluidbed: unknown command '" + first + "'" +
                    (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; valid commands: " + join(names));
@@ -123,6 +147,9 @@ int main(int argc, char** argv) {
   choose_omp_wait_policy(argv);
   try {
     return cli::dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const cli::HelpRequested& help) {
+    std::cout << help.text;
+    return 0;
   } catch (const InputError& e) {
     for (const auto& line : e.lines()) std::cerr << "error: " << line << "\n";
     return 2;
