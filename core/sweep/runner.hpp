@@ -6,7 +6,7 @@
 //   OUT/logs/<run>.log   the run's stdout and stderr, appended at each attempt
 //   OUT/table.{csv,md,json}, OUT/plots/   (sweep/table.hpp, tools/plots/)
 //
-// A run whose folder holds a finished run is skipped; one with a checkpoint (killed, or failed
+// A run whose folder holds a finished run is skipped; one with a checkpoint (stopped by a signal, killed, or failed
 // after its first checkpoint) is continued with `fluidbed run --resume`; one that stopped before
 // its first checkpoint (no state worth keeping) is moved aside to OUT/runs/<run>.previous and run
 // again. A folder whose case differs from what the sweep now asks for is refused, not overwritten.
@@ -72,12 +72,13 @@ struct RunOutcome {
   std::string error;             //!< why it failed: its last error line, or why it was refused
 };
 
-//! Runs (or skips, or resumes) every run of the sweep. SIGINT and SIGTERM stop the running runs
-//! (they can be resumed by running the sweep again) and start no more. Throws RunError if the
-//! folders cannot be made.
+//! Runs (or skips, or resumes) every run of the sweep. SIGINT, SIGTERM and SIGUSR1 are passed on to
+//! the running runs, which checkpoint and exit 3 (resumed by running the sweep again), and no more
+//! are started. A run that exits 3 (stopped by a signal, whoever sent it) is "interrupted", not
+//! failed, and resumable. Throws RunError if the folders cannot be made.
 std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& options);
 
-//! True if the last run_sweep() was stopped by SIGINT or SIGTERM.
+//! True if the last run_sweep() was stopped by SIGINT, SIGTERM or SIGUSR1.
 bool interrupted();
 
 //! One line per run for `--dry-run`: what would happen and whether its case is valid.

@@ -130,7 +130,7 @@ ojson table_rows(const Sweep& sweep, const fs::path& out, const std::vector<RunO
       status = "finished";
     else if (folder_status == "failed")
       status = "failed";
-    else if (outcome.action == "interrupted")
+    else if (folder_status == "stopped" || outcome.action == "interrupted")
       status = "stopped";
     else if (outcome.exit_code && *outcome.exit_code != 0)
       status = "failed";

@@ -353,11 +353,15 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
   waitpid(pid, &status, 0);
   INFO(read_text_file(temp.root / "bg.err"));
   REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 1);
+  CHECK(WEXITSTATUS(status) == 3);  // stopped by a signal, resumable
   auto table = rows(out);
   CHECK(table["long_e"]["status"] == "stopped");
   CHECK(table["long_e"]["action"] == "interrupted");
+  CHECK(table["long_e"]["exit_code"] == 3);  // the signal was passed on: the run checkpointed and stopped
   CHECK(table["long_e"]["simulated_time_s"].get<double>() < 0.15);
+  CHECK(read_json(run / "summary.json")["status"] == "stopped");
+  CHECK(read_json(run / "summary.json")["stop_signal"] == "SIGTERM");
+  CHECK_THAT(read_text_file(temp.root / "bg.err"), Catch::Contains("passing it on to 1 running run"));
   CHECK_THAT(read_text_file(temp.root / "bg.err"), Catch::Contains("the next compare resumes"));
 
   // --report: the table of what the folder holds now; nothing runs, nothing is resumed.
@@ -366,9 +370,9 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
   INFO(rep.err);
   CHECK(rep.rc == 1);  // not every run finished
   table = rows(out);
-  CHECK(table["long_e"]["status"] == "unfinished");
+  CHECK(table["long_e"]["status"] == "stopped");  // the folder says so (summary.json)
   CHECK(table["long_e"]["action"] == "report");
-  CHECK_THAT(rep.out, Catch::Contains("unfinished at t = "));
+  CHECK_THAT(rep.out, Catch::Contains("stopped at t = "));
   CHECK(read_text_file(run / "summary.json") == summary_before);
   CHECK(run_fluidbed({"compare", "sweep.json", "--report", "--dry-run"}, dir).rc == 2);
 
@@ -389,6 +393,71 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
   for (const char* name : {"series/time", "series/mixing_entropy", "series/kinetic_energy", "series/bed_height",
                            "particles/time", "particles/position", "particles/velocity"})
     CHECK(a.read_dataset<double>(name) == b.read_dataset<double>(name));
+}
+
+TEST_CASE("compare: a run stopped by a signal of its own (exit 3) is resumable, not failed, and resumed next time") {
+  const fs::path dir = folder("run_signal");
+  write_tiny_case(dir, 0.15);
+  write(dir / "sweep.json", R"({"groups": [{"cases": {"one": "tiny.json"}}]})");
+  const fs::path out = dir / "runs" / "sweep", run = out / "runs" / "one";
+
+  // Slurm's --signal reaches the run itself, not compare: SIGUSR1 to compare's child.
+  std::vector<std::string> argv{kExe, "compare", "sweep.json", "--threads", "1", "--no-plots"};
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, (temp.root / "sig.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, (temp.root / "sig.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  pid_t pid = -1;
+  REQUIRE(posix_spawn(&pid, kExe.c_str(), &actions, nullptr, args.data(), environ) == 0);
+  fs::current_path(cwd);
+  posix_spawn_file_actions_destroy(&actions);
+  bool reached = false;
+  for (int k = 0; k < 3000 && !reached; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const json s = io::read_summary(run);
+    reached = s.is_object() && s.value("simulated_time_s", 0.0) >= 0.01 && fs::exists(run / "checkpoint.h5");
+  }
+  REQUIRE(reached);
+  pid_t child = -1;
+  {
+    std::ifstream children("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+    children >> child;
+  }
+  REQUIRE(child > 0);
+  kill(child, SIGUSR1);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string err = read_text_file(temp.root / "sig.err");
+  INFO(err);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);  // compare itself was not stopped; one run did not finish
+  CHECK_THAT(err, Catch::Contains("stopped by SIGUSR1 at t = "));
+  CHECK_THAT(err, Catch::Contains("resumable: the next compare resumes it"));
+  CHECK_THAT(err, !Catch::Contains("FAILED"));
+  auto table = rows(out);
+  CHECK(table["one"]["status"] == "stopped");
+  CHECK(table["one"]["action"] == "interrupted");
+  CHECK(table["one"]["exit_code"] == 3);
+  CHECK(read_json(run / "summary.json")["stop_signal"] == "SIGUSR1");
+
+  const Result plan = run_fluidbed({"compare", "sweep.json", "--dry-run"}, dir);
+  CHECK(plan.rc == 0);
+  CHECK_THAT(plan.out, Catch::Contains("resume"));
+  const Result r = run_fluidbed({"compare", "sweep.json", "--threads", "1", "--no-plots"}, dir);
+  INFO(r.err);
+  CHECK(r.rc == 0);
+  table = rows(out);
+  CHECK(table["one"]["status"] == "finished");
+  CHECK(table["one"]["action"] == "resumed");
+
+  const Result ref = run_fluidbed({"run", "tiny.json", "--out", "ref", "--threads", "1"}, dir);
+  REQUIRE(ref.rc == 0);
+  CHECK(fluidbed::test::check_same_results(run / "results.h5", dir / "ref" / "results.h5").size() >= 15);
 }
 
 TEST_CASE("compare: a sweep with a later /time/end runs its finished runs on, bit-identical to one long run") {
