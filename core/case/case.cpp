@@ -511,6 +511,15 @@ void collect_layers(const fs::path& file, std::vector<Layer>& layers, std::vecto
 
 double mm(double metres) { return metres * 1e3; }
 
+//! A bed file name with `{seed}` replaced by the seed (one bed file per seed).
+fs::path with_seed(const fs::path& file, const json& seed) {
+  std::string name = file.string();
+  const std::string key = "{seed}", value = seed.is_number_integer() ? std::to_string(seed.get<std::int64_t>()) : "1";
+  for (std::size_t at = name.find(key); at != std::string::npos; at = name.find(key, at + value.size()))
+    name.replace(at, key.size(), value);
+  return name;
+}
+
 void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
                         const std::function<fs::path(const std::string&)>& path_of) {
   auto num = [&](const char* pointer) -> std::optional<double> {
@@ -592,7 +601,7 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       errors.add(v.where("/particles/initial/list") + ": has " + std::to_string(init->at("list").size()) +
                  " particles, but /particles/count is " + shortest_text(*count));
     if (has_file && !has_generate && init->at("file").is_string()) {
-      const fs::path f = path_of("/particles/initial/file");
+      const fs::path f = with_seed(path_of("/particles/initial/file"), c.contains("seed") ? c["seed"] : json(1));
       std::error_code ec;
       if (!fs::exists(f, ec))
         errors.add(v.where("/particles/initial/file") + ": '" + init->at("file").get<std::string>() +
@@ -758,6 +767,8 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
   errors.throw_if_any();
   return validated_case(std::move(merged), file, std::move(prov), std::move(sources), registry);
 }
+
+fs::path bed_file(const Case& c) { return with_seed(c.path_of("/particles/initial/file"), c.at("/seed")); }
 
 Case case_from_json(nlohmann::json document, const fs::path& name, const ModelRegistry* registry) {
   if (document.is_object() && document.contains("extends"))

@@ -70,6 +70,10 @@ class Case {
 Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
                const ModelRegistry* registry = nullptr);
 
+//! /particles/initial/file resolved (Case::path_of) with `{seed}` replaced by /seed: the bed file
+//! of the case, one per seed when the name holds the placeholder.
+std::filesystem::path bed_file(const Case& c);
+
 //! A case given as JSON rather than a file (tests, benchmarks, generated variants): validated,
 //! defaults filled and models checked exactly as load_case does; `name` stands for the file in
 //! messages and resolves relative paths. No `extends`: the document is the whole case.

@@ -28,7 +28,8 @@ BedSpec BedSpec::from_case(const Case& c) {
   s.batch_size = static_cast<int>(c.integer(g + "/batch_size"));
   s.batch_interval = c.number(g + "/batch_interval");
   s.initial_speed = c.number(g + "/initial_speed");
-  s.settle_friction = c.number(g + "/settle_friction");  // the schema defaults it to /contact/friction
+  s.settle_friction = c.number(g + "/settle_friction");                  // the schema defaults it to /contact/friction
+  s.settle_rolling_friction = c.number(g + "/settle_rolling_friction");  // ... and this to /contact/rolling_friction
   s.max_speed = c.number(g + "/max_speed");
   s.max_kinetic_energy = c.number(g + "/max_kinetic_energy");
   s.max_time = c.number(g + "/max_time");
@@ -53,12 +54,15 @@ nlohmann::json BedSpec::to_json() const {
                       {"seed", seed}};
   j["spacing"] = spacing > 0.0 ? nlohmann::json(spacing) : nlohmann::json(nullptr);
   j["settle_friction"] = settle_friction >= 0.0 ? nlohmann::json(settle_friction) : nlohmann::json(nullptr);
+  j["settle_rolling_friction"] =
+      settle_rolling_friction >= 0.0 ? nlohmann::json(settle_rolling_friction) : nlohmann::json(nullptr);
   return j;
 }
 
 nlohmann::json BedReport::to_json() const {
   return {{"method", method},
           {"settle_friction", settle_friction},
+          {"settle_rolling_friction", settle_rolling_friction},
           {"settled", settled},
           {"settle_time_s", settle_time},
           {"settle_steps", steps},
@@ -380,7 +384,10 @@ BedReport generate_bed(const Parameters& params, const BedSpec& spec, ParticleSt
   Parameters p = params;
   p.frozen = false;
   if (spec.settle_friction >= 0.0) p.contact.friction = p.contact.wall_friction = spec.settle_friction;
+  if (spec.settle_rolling_friction >= 0.0)
+    p.contact.rolling_friction = p.contact.wall_rolling_friction = spec.settle_rolling_friction;
   report.settle_friction = p.contact.friction;
+  report.settle_rolling_friction = p.contact.rolling_friction;
   const Region region = resolve_region(spec, params.domain);
   std::mt19937_64 rng(spec.seed);
   SettleResult batches;
@@ -398,7 +405,7 @@ BedReport generate_bed(const Parameters& params, const BedSpec& spec, ParticleSt
     for (auto& v : store.velocity) v = spec.initial_speed * random_unit(rng);
   }
   spdlog::info("bed: {} x {} inserted ({}), settling with mu = {:g}, mu_r = {:g}", store.size(), store.shape.describe(),
-               report.method, report.settle_friction, p.contact.rolling_friction);
+               report.method, report.settle_friction, report.settle_rolling_friction);
 
   const SettleResult r = settle(p, spec, store, spec.max_time, true, contacts);
   report.settled = r.settled;

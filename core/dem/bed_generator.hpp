@@ -29,7 +29,9 @@ struct BedSpec {
   double batch_interval = 0.1;     //!< random_batches: simulated time between batches
   double initial_speed = 0.1;      //!< |v| of the random initial velocities (random directions)
   double settle_friction = -1.0;   //!< sliding friction (particles and walls) while settling; < 0: /contact/friction
-  double max_speed = 1e-3;         //!< settled when every |v| is below this ...
+  double settle_rolling_friction =
+      -1.0;                 //!< rolling friction (particles and walls) while settling; < 0: /contact/rolling_friction
+  double max_speed = 1e-3;  //!< settled when every |v| is below this ...
   double max_kinetic_energy = 1e-8;  //!< ... and the mean kinetic energy per particle below this
   double max_time = 5.0;             //!< settling longer than this is an error (RunError)
   bool colour_by_height = true;      //!< colour_by: "height" or "none"
@@ -54,7 +56,8 @@ BedGeometry measure_bed(const ParticleStore& store, const Vec3& domain);
 
 struct BedReport {
   std::string method;
-  double settle_friction = 0.0;
+  double settle_friction = 0.0;  //!< the sliding and rolling friction the bed settled with
+  double settle_rolling_friction = 0.0;
   bool settled = false;
   double settle_time = 0.0;  //!< simulated [s]
   std::int64_t steps = 0;

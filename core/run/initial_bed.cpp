@@ -4,6 +4,7 @@
 
 #include "common/errors.hpp"
 #include "common/log.hpp"
+#include "common/text.hpp"
 #include "dem/bed_generator.hpp"
 #include "dem/state_io.hpp"
 #include "io/sha256.hpp"
@@ -37,7 +38,21 @@ void check_matches(const ParticleBlock& block, const ParticleStore& s, const std
   errors.throw_if_any();
 }
 
-// Runs the generator of dem/bed_generator.hpp with the case's contact law, the settled histories kept.
+// The keys of bed_specification that differ between a bed file's stored specification and the
+// case's, as "<pointer> (bed file: <value>, case: <value>)"; only the keys the case's specification
+// has are compared (a case without a generate block has no generator keys).
+std::vector<std::string> specification_differences(const nlohmann::json& stored, const nlohmann::json& wanted) {
+  std::vector<std::string> out;
+  for (const auto& [pointer, value] : wanted.items()) {
+    const nlohmann::json bed = stored.contains(pointer) ? stored.at(pointer) : nlohmann::json("(absent)");
+    if (bed != value) out.push_back(pointer + " (bed file: " + bed.dump() + ", case: " + value.dump() + ")");
+  }
+  return out;
+}
+
+// Runs the generator of dem/bed_generator.hpp with the case's contact law. The settled histories are
+// kept when the bed settled with the run's own friction; a bed settled with another one starts the
+// run without histories (its tangential springs would carry the settling law's limits).
 InitialBed generate(const Case& c, int threads) {
   const ParticleBlock block = read_particle_block(c);
   InitialBed bed;
@@ -49,13 +64,45 @@ InitialBed generate(const Case& c, int threads) {
   dem::ContactState contacts;
   const dem::BedReport report = dem::generate_bed(params, spec, bed.particles, &contacts);
   contacts.step = 0;
-  bed.contacts = std::move(contacts);
+  const auto& k = params.contact;
+  const bool same_law = report.settle_friction == k.friction && report.settle_friction == k.wall_friction &&
+                        report.settle_rolling_friction == k.rolling_friction &&
+                        report.settle_rolling_friction == k.wall_rolling_friction;
+  if (same_law)
+    bed.contacts = std::move(contacts);
+  else
+    spdlog::info(
+        "bed: settled with mu = {:g}, mu_r = {:g}, the run uses mu = {:g} (walls {:g}), mu_r = {:g} (walls {:g}): "
+        "contact histories cleared",
+        report.settle_friction, report.settle_rolling_friction, k.friction, k.wall_friction, k.rolling_friction,
+        k.wall_rolling_friction);
   bed.provenance = {{"source", "generated"},
-                    {"info", {{"generator", "fluidbed run"}, {"spec", spec.to_json()}, {"bed", report.to_json()}}}};
+                    {"info",
+                     {{"generator", "fluidbed run"},
+                      {"spec", spec.to_json()},
+                      {"specification", bed_specification(c)},
+                      {"bed", report.to_json()}}}};
   return bed;
 }
 
 }  // namespace
+
+nlohmann::json bed_specification(const Case& c) {
+  std::vector<std::string> keys = {"/particles/count",  "/particles/shape",   "/particles/diameter",
+                                   "/particles/length", "/particles/density", "/time/dem_step",
+                                   "/gravity",          "/domain/size"};
+  for (const auto& [key, value] : c.at("/contact").items())
+    if (key != "skin" && key != "wall") keys.push_back("/contact/" + key);  // the skin changes no physics
+  for (const auto& [key, value] : c.at("/contact/wall").items()) keys.push_back("/contact/wall/" + key);
+  if (c.has("/particles/initial/generate")) {
+    for (const auto& [key, value] : c.at("/particles/initial/generate").items())
+      keys.push_back("/particles/initial/generate/" + key);
+    keys.push_back("/seed");
+  }
+  nlohmann::json spec = nlohmann::json::object();
+  for (const auto& key : keys) spec[key] = c.at(key);
+  return spec;
+}
 
 InitialBed initial_bed(const Case& c, int threads) {
   const ParticleBlock block = read_particle_block(c);
@@ -73,11 +120,34 @@ InitialBed initial_bed(const Case& c, int threads) {
   }
   const bool generate_block = c.has("/particles/initial/generate");
   if (c.has("/particles/initial/file")) {
-    const std::filesystem::path file = c.path_of("/particles/initial/file");
+    const std::filesystem::path file = bed_file(c);
     std::error_code ec;
+    std::optional<io::ParticleState> stored;
     if (std::filesystem::exists(file, ec)) {
+      stored = io::read_particle_state(file);
+      // A bed fluidbed generated carries its specification: one made for other particles, another
+      // contact law, other generator settings or another seed is not this case's bed.
+      const nlohmann::json wanted = bed_specification(c);
+      if (stored->info.contains("specification")) {
+        const auto differences = specification_differences(stored->info.at("specification"), wanted);
+        if (!differences.empty() && !generate_block)
+          throw InputError(c.where("/particles/initial/file") + ": " + file.string() +
+                           " was made for another case: " + join(differences, ", ") +
+                           "; add /particles/initial/generate to make the bed again, or point to another file");
+        if (!differences.empty()) {
+          spdlog::info("bed: {} was made for another case ({}): generating it again", file.string(),
+                       join(differences, ", "));
+          stored.reset();
+        }
+      } else if (generate_block) {
+        spdlog::info("bed: {} stores no bed specification (an older or a foreign file): generating it again",
+                     file.string());
+        stored.reset();
+      }
+    }
+    if (stored) {
       InitialBed bed;
-      io::ParticleState state = io::read_particle_state(file);
+      io::ParticleState state = std::move(*stored);
       check_matches(block, state.particles, c.where("/particles/initial/file"), file);
       bed.particles = std::move(state.particles);
       const h5::File f = h5::File::open(file);
@@ -106,8 +176,10 @@ InitialBed initial_bed(const Case& c, int threads) {
       f.set_attribute("info", info.dump());
       h5::Group g = f.create_group("particles");
       io::write_particles(g, bed.particles);
-      h5::Group d = f.create_group("dem");
-      dem::write_contact_state(d, *bed.contacts);
+      if (bed.contacts) {
+        h5::Group d = f.create_group("dem");
+        dem::write_contact_state(d, *bed.contacts);
+      }
     });
     bed.provenance["file"] = std::filesystem::absolute(file).string();
     bed.provenance["sha256"] = io::sha256_file(file);

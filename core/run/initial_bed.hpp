@@ -1,11 +1,15 @@
 #pragma once
 // The initial particles of a run (docs/case-layout.md, /particles/initial):
 //   list      explicit particles (verification cases)
-//   file      a particle-state file (io/state_file.hpp), relative to the case file that sets it;
-//             it must hold the case's count, shape, size and density. A /dem group in it (contact
-//             histories of a settled bed, dem/state_io.hpp layout) is continued from.
+//   file      a particle-state file (io/state_file.hpp), relative to the case file that sets it,
+//             `{seed}` in its name replaced by /seed; it must hold the case's count, shape, size and
+//             density. A /dem group in it (contact histories of a settled bed, dem/state_io.hpp
+//             layout) is continued from. A bed that fluidbed generated stores its specification
+//             (bed_specification); without `generate` a file whose stored specification differs
+//             from the case's particles or contact law is an input error naming the keys.
 //   generate  the bed generator (dem/bed_generator.hpp); with `file` the file is a cache: loaded if
-//             present, else generated and written there (with its contact histories).
+//             present and made from the case's specification, else generated (again) and written
+//             there, with its contact histories unless it settled with another friction.
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -20,6 +24,11 @@ struct InitialBed {
   std::optional<dem::ContactState> contacts;  //!< histories of a settled bed (step reset to 0)
   nlohmann::json provenance;  //!< {"source": "list" | "file" | "generated", "file", "sha256", "info"}, for the manifest
 };
+
+//! What a generated bed is made from, as case JSON pointer -> value: the particle block, the DEM
+//! step, gravity, the column and the contact law (not the neighbour-list skin) and, when the case
+//! has a generate block, every generator key and /seed. Stored in the bed file (info/specification).
+nlohmann::json bed_specification(const Case& c);
 
 //! The particles to start from. Throws InputError (bad or mismatching bed file, missing file
 //! without generate), RunError (a generated bed that does not come to rest).

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -79,6 +80,10 @@ std::vector<std::string> case_differences(const fs::path& dir, const nlohmann::j
   nlohmann::json a = stored, b = planned;
   const nlohmann::json::json_pointer bed_ptr(bed);
   if (a.contains(bed_ptr) && b.contains(bed_ptr)) b[bed_ptr] = a[bed_ptr];
+  // Checkpointing by wall time does not change the results (the driver checkpoints only where a
+  // run stays bit-identical): a resumed run may take another interval, or none.
+  for (nlohmann::json* j : {&a, &b})
+    if (j->contains("output") && (*j)["output"].is_object()) (*j)["output"].erase("checkpoint_wall_interval");
   const nlohmann::json::json_pointer end_ptr("/time/end");
   if (a.contains(end_ptr) && b.contains(end_ptr) && a[end_ptr].is_number() && b[end_ptr].is_number() &&
       b[end_ptr].get<double>() > a[end_ptr].get<double>()) {
@@ -110,27 +115,31 @@ int threads_per_run(int jobs, std::optional<int> requested) {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_stop = 0;  // the stop signal received, 0 none
 bool g_interrupted = false;
 
-extern "C" void on_stop_signal(int) { g_stop = true; }
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop == 0) g_stop = sig;
+}
 
-// Installs the SIGINT/SIGTERM handlers for the lifetime of the object (no SA_RESTART, so that a
-// sleep returns early).
+// Installs the SIGINT/SIGTERM/SIGUSR1 handlers for the lifetime of the object (no SA_RESTART, so
+// that a sleep returns early).
 struct StopSignals {
   struct sigaction old_int {
-  }, old_term{};
+  }, old_term{}, old_usr1{};
   StopSignals() {
-    g_stop = false;
+    g_stop = 0;
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGUSR1, &sa, &old_usr1);
   }
   ~StopSignals() {
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGUSR1, &old_usr1, nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
@@ -160,7 +169,7 @@ std::string last_error_line(const fs::path& log, std::uintmax_t offset) {
 // The bed file a run generates when it is missing (/particles/initial/file with generate), or "".
 fs::path generated_bed(const Case& c) {
   if (!c.has("/particles/initial/generate") || !c.has("/particles/initial/file")) return {};
-  return fs::absolute(c.path_of("/particles/initial/file")).lexically_normal();
+  return fs::absolute(bed_file(c)).lexically_normal();
 }
 
 struct Task {
@@ -325,9 +334,22 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
     const PlannedRun& plan = sweep.runs[r.task.index];
     RunOutcome& outcome = outcomes[r.task.index];
     outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-    outcome.action = g_stop && *outcome.exit_code != 0 ? "interrupted" : (r.task.resume ? "resumed" : "ran");
+    const bool stopped = *outcome.exit_code == 3;  // stopped by a signal: checkpoint written, resumable
+    outcome.action =
+        stopped || (g_stop && *outcome.exit_code != 0) ? "interrupted" : (r.task.resume ? "resumed" : "ran");
     const double wall = std::chrono::duration<double>(Clock::now() - r.started).count();
     const fs::path log = log_file(options.out, plan.name);
+    if (stopped) {
+      const nlohmann::json summary = io::read_summary(run_dir(options.out, plan.name));
+      const std::string by = summary.is_object() ? summary.value("stop_signal", std::string("a signal")) : "a signal";
+      char at[64] = "";
+      if (summary.is_object() && summary.contains("simulated_time_s") && summary.at("simulated_time_s").is_number())
+        std::snprintf(at, sizeof at, " at t = %.6g s", summary.at("simulated_time_s").get<double>());
+      outcome.error = "stopped by " + by + at + ", checkpoint written (exit 3)";
+      spdlog::warn("compare: {}: {}; resumable: the next compare resumes it", run_label(sweep, r.task.index),
+                   outcome.error);
+      return;
+    }
     if (*outcome.exit_code == 0) {
       const nlohmann::json summary = io::read_summary(run_dir(options.out, plan.name));
       std::string t95 = "t95 not reached";
@@ -367,9 +389,13 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
   while ((!queue.empty() || !running.empty())) {
     if (g_stop && !g_interrupted) {
       g_interrupted = true;
-      spdlog::warn("compare: stopping: ending {} running run{} (the next compare resumes them); no more are started",
-                   running.size(), running.size() == 1 ? "" : "s");
-      for (const auto& r : running) kill(r.pid, SIGTERM);
+      const int sig = g_stop;
+      spdlog::warn(
+          "compare: {}: passing it on to {} running run{}, which checkpoint and stop (the next compare resumes "
+          "them); no more are started",
+          sig == SIGINT ? "SIGINT" : (sig == SIGUSR1 ? "SIGUSR1" : "SIGTERM"), running.size(),
+          running.size() == 1 ? "" : "s");
+      for (const auto& r : running) kill(r.pid, sig);
       queue.clear();
     }
     while (!g_stop && static_cast<int>(running.size()) < options.jobs) {

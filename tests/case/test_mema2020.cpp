@@ -135,12 +135,14 @@ TEST_CASE("the inlet velocity is one value that --set changes") {
   }
 }
 
-TEST_CASE("the beds are cached next to the cases, generated on the first run") {
-  const Case ar1 = study("ar1"), sp = study("ar4_sp");
-  CHECK(ar1.path_of("/particles/initial/file") ==
-        (std::filesystem::path(FLUIDBED_SOURCE_DIR) / "cases/mema2020/beds/ar1.h5").lexically_normal());
-  CHECK(sp.path_of("/particles/initial/file") ==
-        (std::filesystem::path(FLUIDBED_SOURCE_DIR) / "cases/mema2020/beds/ar4.h5").lexically_normal());
+TEST_CASE("the beds are cached next to the cases, one per seed, generated on the first run") {
+  const Case ar1 = study("ar1"), sp = study("ar4_sp"), seed2 = study("ar1", {"/seed=2"});
+  CHECK(bed_file(ar1) ==
+        (std::filesystem::path(FLUIDBED_SOURCE_DIR) / "cases/mema2020/beds/ar1.seed1.h5").lexically_normal());
+  CHECK(bed_file(sp) ==
+        (std::filesystem::path(FLUIDBED_SOURCE_DIR) / "cases/mema2020/beds/ar4.seed1.h5").lexically_normal());
+  CHECK(bed_file(seed2) ==
+        (std::filesystem::path(FLUIDBED_SOURCE_DIR) / "cases/mema2020/beds/ar1.seed2.h5").lexically_normal());
   CHECK(ar1.has("/particles/initial/generate"));
   CHECK(sp.string("/particles/initial/generate/method") == "tilted_lattice");
 }

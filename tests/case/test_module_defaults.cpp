@@ -64,9 +64,11 @@ TEST_CASE("the bed generator's member defaults are the schema's", "[case][defaul
   CHECK(s.batch_size == d.batch_size);
   CHECK(s.batch_interval == d.batch_interval);
   CHECK(s.initial_speed == d.initial_speed);
-  // The member's -1 means "the contact friction", which is what the schema fills in.
+  // The members' -1 means "the contact's friction", which is what the schema fills in.
   CHECK(d.settle_friction < 0.0);
   CHECK(s.settle_friction == c.number("/contact/friction"));
+  CHECK(d.settle_rolling_friction < 0.0);
+  CHECK(s.settle_rolling_friction == c.number("/contact/rolling_friction"));
   CHECK(s.max_speed == d.max_speed);
   CHECK(s.max_kinetic_energy == d.max_kinetic_energy);
   CHECK(s.max_time == d.max_time);

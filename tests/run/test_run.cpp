@@ -444,3 +444,72 @@ TEST_CASE("run: a generated bed is cached in its file, and the cached bed contin
   CHECK(a.read_dataset<double>("particles/position") == b.read_dataset<double>("particles/position"));
   CHECK(a.read_dataset<double>("series/kinetic_energy") == b.read_dataset<double>("series/kinetic_energy"));
 }
+
+TEST_CASE(
+    "run: a bed file knows how it was made: another specification is generated again or refused, one file per seed") {
+  const fs::path dir = scratch("run_bed_specification");
+  fs::create_directories(dir);
+  Json c = {{"seed", 9},
+            {"domain", {{"size", {0.052, 0.052, 0.3}}}},
+            {"time", {{"end", 0.002}, {"dem_step", 1e-5}}},
+            {"particles",
+             {{"count", 100},
+              {"shape", "sphere"},
+              {"diameter", 5.3e-3},
+              {"density", 2500.0},
+              {"initial", {{"file", "beds/bed.h5"}, {"generate", {{"region_max", {0.052, 0.052, 0.1}}}}}}}},
+            {"output", {{"snapshot_interval", 0.002}, {"series_interval", 0.001}, {"checkpoint_interval", 0.002}}}};
+  write_file_atomically(dir / "gen.json", c.dump(2));
+  REQUIRE(cli({"run", "gen.json", "--out", "first", "--threads", "1"}, dir).status == 0);
+  const io::ParticleState first = io::read_particle_state(dir / "beds" / "bed.h5");
+  REQUIRE(first.info.contains("specification"));
+  const Json& spec = first.info["specification"];
+  CHECK(spec["/seed"] == 9);
+  CHECK(spec["/contact/friction"] == 0.46);
+  CHECK(spec["/particles/initial/generate/settle_friction"] == 0.46);
+  CHECK(spec["/particles/initial/generate/settle_rolling_friction"] == 0.46);
+  CHECK_FALSE(spec.contains("/contact/skin"));
+
+  // The same case loads the cached bed; another settle law makes it again, without histories.
+  const Cli same = cli({"run", "gen.json", "--out", "same", "--threads", "1"}, dir);
+  REQUIRE(same.status == 0);
+  CHECK(read_json(dir / "same" / "manifest.json")["bed"]["source"] == "file");
+  const Cli other = cli({"run", "gen.json", "--out", "other", "--threads", "1", "--set",
+                         "/particles/initial/generate/settle_friction=0.1", "--set",
+                         "/particles/initial/generate/settle_rolling_friction=0.05"},
+                        dir);
+  INFO(other.err);
+  REQUIRE(other.status == 0);
+  CHECK(other.err.find("was made for another case") != std::string::npos);
+  CHECK(other.err.find("/particles/initial/generate/settle_friction (bed file: 0.46, case: 0.1)") != std::string::npos);
+  CHECK(other.err.find("contact histories cleared") != std::string::npos);
+  CHECK(read_json(dir / "other" / "manifest.json")["bed"]["source"] == "generated");
+  CHECK_FALSE(h5::File::open(dir / "beds" / "bed.h5").has_group("dem"));
+  const io::ParticleState remade = io::read_particle_state(dir / "beds" / "bed.h5");
+  CHECK(remade.info["bed"]["settle_friction"] == 0.1);
+  CHECK(remade.info["bed"]["settle_rolling_friction"] == 0.05);
+
+  // A bed file named with {seed}: one file per seed, each from its own jitter.
+  c["particles"]["initial"]["file"] = "beds/bed.seed{seed}.h5";
+  write_file_atomically(dir / "seeded.json", c.dump(2));
+  REQUIRE(cli({"run", "seeded.json", "--out", "s9", "--threads", "1"}, dir).status == 0);
+  REQUIRE(cli({"run", "seeded.json", "--out", "s10", "--threads", "1", "--set", "/seed=10"}, dir).status == 0);
+  REQUIRE(fs::exists(dir / "beds" / "bed.seed9.h5"));
+  REQUIRE(fs::exists(dir / "beds" / "bed.seed10.h5"));
+  CHECK(io::read_particle_state(dir / "beds" / "bed.seed9.h5").particles.position !=
+        io::read_particle_state(dir / "beds" / "bed.seed10.h5").particles.position);
+
+  // Without a generate block, a bed file made for another contact law is an input error naming the key.
+  Json explicit_file = c;
+  explicit_file["particles"]["initial"] = {{"file", "beds/bed.seed9.h5"}};
+  explicit_file["contact"] = {{"friction", 0.3}};
+  write_file_atomically(dir / "explicit.json", explicit_file.dump(2));
+  const Cli refused = cli({"run", "explicit.json", "--out", "refused", "--threads", "1"}, dir);
+  INFO(refused.err);
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("/contact/friction (bed file: 0.46, case: 0.3)") != std::string::npos);
+  CHECK(refused.err.find("error: ") != std::string::npos);
+  explicit_file.erase("contact");
+  write_file_atomically(dir / "explicit.json", explicit_file.dump(2));
+  CHECK(cli({"run", "explicit.json", "--out", "accepted", "--threads", "1"}, dir).status == 0);
+}
