@@ -8,3 +8,6 @@ install(TARGETS fluidbed RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Benchmarks built beside the command (each folder has its own CMakeLists.txt).
 add_subdirectory(bench_fluid)
+
+# Snapshot compression: size and write time per deflate level (docs/outputs.md).
+add_subdirectory(bench_io)

@@ -123,9 +123,13 @@ void write_numeric_attribute(Object& obj, const std::string& name, const T* data
 
 // File access: strong close degree, so that closing the file closes every object in it and a
 // rename after close() is safe.
-Handle file_access() {
+// Files are created in the HDF5 1.10 format (which virtual datasets need anyway): a dataset stored
+// as one compressed chunk then has the single-chunk index instead of a B-tree of a few KiB, which
+// would make a compressed snapshot of a small bed larger than an uncompressed one.
+Handle file_access(bool create = false) {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  if (create) H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110);
   return fapl;
 }
 
@@ -520,6 +524,58 @@ Dataset Group::write_dataset(const std::string& name, const Dims& shape, std::sp
 }
 
 template <Element T>
+Dataset Group::write_compressed(const std::string& name, const Dims& shape, std::span<const T> data,
+                                std::string_view units, int deflate_level) {
+  if (deflate_level <= 0 || shape.empty() || element_count(shape) == 0)
+    return write_dataset<T>(name, shape, data, units);
+  const std::string w = file_label(where()) + ":" + child_name(object_name(where()), name);
+  if (deflate_level > 9) throw RunError(w + ": deflate level " + std::to_string(deflate_level) + " is not in 0..9");
+  if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0 || H5Zfilter_avail(H5Z_FILTER_SHUFFLE) <= 0)
+    throw RunError(w + ": this HDF5 library has no deflate (zlib) or shuffle filter");
+  if (data.size() != element_count(shape))
+    throw RunError(w + ": writing " + std::to_string(data.size()) + " values into a dataset of shape " +
+                   dims_text(shape));
+  // One chunk for the whole dataset (a snapshot is read whole), cut along the first dimension
+  // where it would pass 16 MiB.
+  Dims chunk = shape;
+  const hsize_t row_bytes = element_count(Dims(shape.begin() + 1, shape.end())) * sizeof(T);
+  chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(shape[0], (hsize_t{16} << 20) / std::max<hsize_t>(row_bytes, 1)));
+  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 || H5Pset_shuffle(dcpl.get()) < 0 ||
+      H5Pset_deflate(dcpl.get(), static_cast<unsigned>(deflate_level)) < 0)
+    fail_write(w, "cannot set the shuffle and deflate filters");
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle d(H5Dcreate2(id(), name.c_str(), file_type<T>(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) fail_write(w, "cannot create compressed dataset");
+  Dataset ds(std::move(d), w);
+  ds.set_attribute("units", units);
+  ds.write(data);
+  return ds;
+}
+
+template <Element T>
+Dataset Group::create_constant(const std::string& name, const Dims& shape, T value, std::string_view units) {
+  const std::string w = file_label(where()) + ":" + child_name(object_name(where()), name);
+  Handle space(
+      shape.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
+      H5Sclose);
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  // Allocated late and never written: the file holds no data, a read returns the fill value.
+  if (H5Pset_fill_value(dcpl.get(), native_type<T>(), &value) < 0 ||
+      H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_LATE) < 0 || H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_IFSET) < 0)
+    fail_write(w, "cannot set the fill value");
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle d(H5Dcreate2(id(), name.c_str(), file_type<T>(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) fail_write(w, "cannot create constant dataset");
+  Dataset ds(std::move(d), w);
+  ds.set_attribute("units", units);
+  return ds;
+}
+
+template <Element T>
 std::vector<T> Group::read_dataset(const std::string& name, Dims* shape) const {
   Dataset ds = open_dataset(name);
   if (shape) *shape = ds.shape();
@@ -535,7 +591,7 @@ File::File(Handle handle, std::filesystem::path path) : path_(std::move(path)) {
 
 File File::create(const std::filesystem::path& path) {
   quiet_hdf5();
-  Handle fapl = file_access();
+  Handle fapl = file_access(true);
   Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
   if (!f.valid()) fail_write(path.string(), "cannot create HDF5 file");
   return File(std::move(f), path);
@@ -607,16 +663,19 @@ std::vector<Vec3> to_vec3(std::span<const double> xyz, const std::string& where)
 
 // ---------------------------------------------------------------- explicit instantiations
 
-#define FLUIDBED_H5_INSTANTIATE(T)                                                                                 \
-  template void Dataset::write<T>(std::span<const T>);                                                             \
-  template void Dataset::append<T>(std::span<const T>);                                                            \
-  template std::vector<T> Dataset::read<T>() const;                                                                \
-  template std::vector<T> Dataset::read_rows<T>(hsize_t, hsize_t) const;                                           \
-  template Dataset Group::create_dataset<T>(const std::string&, const Dims&, std::string_view);                    \
-  template Dataset Group::create_extendible<T>(const std::string&, const Dims&, std::string_view, hsize_t);        \
-  template Dataset Group::write_dataset<T>(const std::string&, const Dims&, std::span<const T>, std::string_view); \
-  template std::vector<T> Group::read_dataset<T>(const std::string&, Dims*) const;                                 \
-  template Dataset Group::create_stacked<T>(const std::string&, const Dims&, const std::vector<std::string>&,      \
+#define FLUIDBED_H5_INSTANTIATE(T)                                                                                   \
+  template void Dataset::write<T>(std::span<const T>);                                                               \
+  template void Dataset::append<T>(std::span<const T>);                                                              \
+  template std::vector<T> Dataset::read<T>() const;                                                                  \
+  template std::vector<T> Dataset::read_rows<T>(hsize_t, hsize_t) const;                                             \
+  template Dataset Group::create_dataset<T>(const std::string&, const Dims&, std::string_view);                      \
+  template Dataset Group::create_extendible<T>(const std::string&, const Dims&, std::string_view, hsize_t);          \
+  template Dataset Group::write_dataset<T>(const std::string&, const Dims&, std::span<const T>, std::string_view);   \
+  template Dataset Group::write_compressed<T>(const std::string&, const Dims&, std::span<const T>, std::string_view, \
+                                              int);                                                                  \
+  template Dataset Group::create_constant<T>(const std::string&, const Dims&, T, std::string_view);                  \
+  template std::vector<T> Group::read_dataset<T>(const std::string&, Dims*) const;                                   \
+  template Dataset Group::create_stacked<T>(const std::string&, const Dims&, const std::vector<std::string>&,        \
                                             const std::string&, std::string_view, T);
 
 FLUIDBED_H5_INSTANTIATE(double)

@@ -171,6 +171,16 @@ class Group : public Object {
   //! Creates a fixed dataset and writes it in one call.
   template <Element T>
   Dataset write_dataset(const std::string& name, const Dims& shape, std::span<const T> data, std::string_view units);
+  //! write_dataset() stored with the HDF5 shuffle and deflate filters at `deflate_level` (1..9; 0:
+  //! uncompressed, as write_dataset), lossless. One chunk holds the whole dataset, cut along the first
+  //! dimension where it would pass 16 MiB. RunError where the deflate filter is not available.
+  template <Element T>
+  Dataset write_compressed(const std::string& name, const Dims& shape, std::span<const T> data, std::string_view units,
+                           int deflate_level);
+  //! A dataset of which every element is `value`, stored as its fill value: no data is written or
+  //! allocated (a few hundred bytes for any shape); every reader sees `value` everywhere.
+  template <Element T>
+  Dataset create_constant(const std::string& name, const Dims& shape, T value, std::string_view units);
   //! Reads a whole dataset; `shape` (if given) receives its dimensions.
   template <Element T>
   std::vector<T> read_dataset(const std::string& name, Dims* shape = nullptr) const;

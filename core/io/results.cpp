@@ -191,6 +191,11 @@ void ResultsFolder::prepare_new(const std::filesystem::path& dir) {
 ResultsFolder::ResultsFolder(std::filesystem::path dir, ResultsHeader header)
     : dir_(std::move(dir)), header_(std::move(header)) {}
 
+void ResultsFolder::set_snapshot_deflate_level(int level) {
+  if (level < 0 || level > 9) throw RunError("results: deflate level " + std::to_string(level) + " is not in 0..9");
+  deflate_level_ = level;
+}
+
 void ResultsFolder::write_particle_snapshot(double time, const ParticleStore& store) {
   const std::size_t n = store.size();
   if (n != header_.particle_count)
@@ -216,13 +221,14 @@ void ResultsFolder::write_particle_snapshot(double time, const ParticleStore& st
     f.set_attribute("format", "fluidbed particle snapshot");
     f.set_attribute("time", time);
     f.set_attribute("index", static_cast<std::int64_t>(index));
-    f.write_dataset<std::int64_t>("id", {n}, id, "1");
-    f.write_dataset<std::uint8_t>("colour", {n}, colour, "1");
-    f.write_dataset<double>("position", {n, 3}, h5::as_doubles(gather3(store.position)), "m");
-    f.write_dataset<double>("velocity", {n, 3}, h5::as_doubles(gather3(store.velocity)), "m/s");
+    const int z = deflate_level_;
+    f.write_compressed<std::int64_t>("id", {n}, id, "1", z);
+    f.write_compressed<std::uint8_t>("colour", {n}, colour, "1", z);
+    f.write_compressed<double>("position", {n, 3}, h5::as_doubles(gather3(store.position)), "m", z);
+    f.write_compressed<double>("velocity", {n, 3}, h5::as_doubles(gather3(store.velocity)), "m/s", z);
     if (store.omega.size() == n)
-      f.write_dataset<double>("omega", {n, 3}, h5::as_doubles(gather3(store.omega)), "rad/s");
-    if (header_.shape.is_rod()) f.write_dataset<double>("axis", {n, 3}, h5::as_doubles(gather3(store.axis)), "1");
+      f.write_compressed<double>("omega", {n, 3}, h5::as_doubles(gather3(store.omega)), "rad/s", z);
+    if (header_.shape.is_rod()) f.write_compressed<double>("axis", {n, 3}, h5::as_doubles(gather3(store.axis)), "1", z);
   });
   particle_times_.push_back(time);
 }
@@ -237,15 +243,39 @@ void ResultsFolder::write_fluid_snapshot(double time, const FluidSnapshot& fluid
                    std::to_string(g.cells[1]) + " x " + std::to_string(g.cells[2]));
   const h5::Dims dims{static_cast<hsize_t>(g.cells[2]), static_cast<hsize_t>(g.cells[1]),
                       static_cast<hsize_t>(g.cells[0])};
+  if (fluid.averages)
+    for (const CellField& field : fluid.averages->fields)
+      if ((field.width != 1 && field.width != 3) || field.values.size() != field.width * cells)
+        throw RunError("results: average '" + field.name + "' does not match the grid");
   const std::size_t index = fluid_times_.size();
   h5::write_atomically(dir_ / fluid_snapshot_name(index), [&](h5::File& f) {
     f.set_attribute("format", "fluidbed fluid snapshot");
     f.set_attribute("time", time);
     f.set_attribute("index", static_cast<std::int64_t>(index));
-    f.write_dataset<double>("fluid_fraction", dims, fluid.fluid_fraction, "1");
-    f.write_dataset<double>("pressure", dims, fluid.pressure, "Pa");
-    f.write_dataset<double>("velocity", {dims[0], dims[1], dims[2], 3}, h5::as_doubles(fluid.velocity), "m/s");
+    const int z = deflate_level_;
+    f.write_compressed<double>("fluid_fraction", dims, fluid.fluid_fraction, "1", z);
+    f.write_compressed<double>("pressure", dims, fluid.pressure, "Pa", z);
+    f.write_compressed<double>("velocity", {dims[0], dims[1], dims[2], 3}, h5::as_doubles(fluid.velocity), "m/s", z);
+    if (fluid.averages) {
+      const FluidAverages& a = *fluid.averages;
+      h5::Group g = f.create_group("averages");
+      g.set_attribute("start", a.start);
+      g.set_attribute("interval", a.interval);
+      const std::int64_t samples = a.samples;
+      g.write_dataset<std::int64_t>("samples", {}, std::span<const std::int64_t>(&samples, 1), "1");
+      for (const CellField& field : a.fields) {
+        h5::Dims d = dims;
+        if (field.width == 3) d.push_back(3);
+        h5::Dataset ds = g.write_compressed<double>(field.name, d, field.values, field.units, z);
+        if (!field.note.empty()) ds.set_attribute("note", field.note);
+      }
+    }
   });
+  if (fluid.averages) {
+    FluidAverages layout = *fluid.averages;
+    for (CellField& field : layout.fields) field.values.clear();
+    averages_layout_ = std::move(layout);
+  }
   fluid_times_.push_back(time);
 }
 
@@ -275,6 +305,7 @@ void ResultsFolder::publish() {
     p.create_stacked<double>("velocity", {n, 3}, files, "velocity", "m/s", nan);
     p.create_stacked<double>("omega", {n, 3}, files, "omega", "rad/s", nan);
     if (header_.shape.is_rod()) p.create_stacked<double>("axis", {n, 3}, files, "axis", "1", nan);
+    write_constants(p);
 
     if (header_.fluid) {
       const FluidGrid& g = *header_.fluid;
@@ -290,6 +321,21 @@ void ResultsFolder::publish() {
       fl.create_stacked<double>("fluid_fraction", dims, ffiles, "fluid_fraction", "1", nan);
       fl.create_stacked<double>("pressure", dims, ffiles, "pressure", "Pa", nan);
       fl.create_stacked<double>("velocity", {dims[0], dims[1], dims[2], 3}, ffiles, "velocity", "m/s", nan);
+      if (averages_layout_) {
+        // The running means at the fluid snapshot times (/output/averaging).
+        const FluidAverages& a = *averages_layout_;
+        h5::Group av = f.create_group("averages");
+        av.set_attribute("start", a.start);
+        av.set_attribute("interval", a.interval);
+        av.write_dataset<double>("time", {fluid_times_.size()}, fluid_times_, "s");
+        av.create_stacked<std::int64_t>("samples", {}, ffiles, "averages/samples", "1", -1);
+        for (const CellField& field : a.fields) {
+          h5::Dims d = dims;
+          if (field.width == 3) d.push_back(3);
+          h5::Dataset ds = av.create_stacked<double>(field.name, d, ffiles, "averages/" + field.name, field.units, nan);
+          if (!field.note.empty()) ds.set_attribute("note", field.note);
+        }
+      }
     }
 
     h5::Group s = f.create_group("series");
@@ -299,6 +345,30 @@ void ResultsFolder::publish() {
     for (const auto& [key, value] : analysis_info_.items()) set_json_attribute(a, key, value);
   });
   write_xdmf();
+}
+
+void ResultsFolder::write_constants(h5::Group& particles) const {
+  // The per-particle constants of the monodisperse store, one dataset each that every time step of
+  // particles.xdmf points at (docs/outputs.md, ParaView): the vertex list of the Polyvertex
+  // topology, so that ParaView makes one vertex cell per particle, and the glyph sizes. diameter
+  // and length are stored as fill values (no data in the file).
+  const std::size_t n = header_.particle_count;
+  const Shape& shape = header_.shape;
+  h5::Group c = particles.create_group("constant");
+  std::vector<std::int64_t> vertex(n);
+  for (std::size_t k = 0; k < n; ++k) vertex[k] = static_cast<std::int64_t>(k);
+  c.write_compressed<std::int64_t>("vertex", {n}, vertex, "1", io::snapshot_deflate_level);
+  c.create_constant<double>("diameter", {n}, shape.diameter, "m");
+  if (!shape.is_rod()) return;
+  c.create_constant<double>("length", {n}, shape.length, "m");
+  std::vector<double> scale(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    scale[3 * k] = shape.length;
+    scale[3 * k + 1] = shape.diameter;
+    scale[3 * k + 2] = shape.diameter;
+  }
+  h5::Dataset ds = c.write_compressed<double>("glyph_scale", {n, 3}, scale, "m", io::snapshot_deflate_level);
+  ds.set_attribute("note", "(length, diameter, diameter) of each rod: ParaView Glyph scale array, scale by components");
 }
 
 void ResultsFolder::write_xdmf() const {
@@ -312,14 +382,24 @@ void ResultsFolder::write_xdmf() const {
     x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
       << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     const std::string ns = std::to_string(n), n3 = ns + " 3";
+    // The constants of /particles/constant in results.h5, the same datasets at every time step.
+    const std::string constants = std::string(names::results) + ":/particles/constant/";
+    std::string constant_attributes = "    <Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">" +
+                                      item(ns, "Float", 8, constants + "diameter") + "</Attribute>\n";
+    if (header_.shape.is_rod())
+      constant_attributes += "    <Attribute Name=\"length\" AttributeType=\"Scalar\" Center=\"Node\">" +
+                             item(ns, "Float", 8, constants + "length") + "</Attribute>\n" +
+                             "    <Attribute Name=\"glyph_scale\" AttributeType=\"Vector\" Center=\"Node\">" +
+                             item(n3, "Float", 8, constants + "glyph_scale") + "</Attribute>\n";
     for (std::size_t t = 0; t < particle_times_.size(); ++t) {
       const std::string file = particle_snapshot_name(t);
       x << "   <Grid Name=\"particles_" << t << "\" GridType=\"Uniform\">\n"
         << "    <Time Value=\"" << json_number_text(particle_times_[t]) << "\"/>\n"
-        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">"
+        << item(ns, "Int", 8, constants + "vertex") << "</Topology>\n"
         << "    <Geometry GeometryType=\"XYZ\">" << item(n3, "Float", 8, file + ":/position") << "</Geometry>\n"
-        << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">" << item(ns, "Int", 8, file + ":/id")
-        << "</Attribute>\n"
+        << constant_attributes << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">"
+        << item(ns, "Int", 8, file + ":/id") << "</Attribute>\n"
         << "    <Attribute Name=\"colour\" AttributeType=\"Scalar\" Center=\"Node\">"
         << item(ns, "UChar", 1, file + ":/colour") << "</Attribute>\n"
         << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
@@ -361,8 +441,14 @@ void ResultsFolder::write_xdmf() const {
       << "    <Attribute Name=\"pressure\" AttributeType=\"Scalar\" Center=\"Cell\">"
       << item(cells, "Float", 8, file + ":/pressure") << "</Attribute>\n"
       << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Cell\">"
-      << item(cells + " 3", "Float", 8, file + ":/velocity") << "</Attribute>\n"
-      << "   </Grid>\n";
+      << item(cells + " 3", "Float", 8, file + ":/velocity") << "</Attribute>\n";
+    if (averages_layout_)
+      for (const CellField& field : averages_layout_->fields)
+        x << "    <Attribute Name=\"mean_" << field.name << "\" AttributeType=\""
+          << (field.width == 3 ? "Vector" : "Scalar") << "\" Center=\"Cell\">"
+          << item(field.width == 3 ? cells + " 3" : cells, "Float", 8, file + ":/averages/" + field.name)
+          << "</Attribute>\n";
+    x << "   </Grid>\n";
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
   write_file_atomically(dir_ / names::fluid_xdmf, x.str());
@@ -391,6 +477,30 @@ void ResultsFolder::restore(std::vector<double> particle_times, std::vector<doub
     const bool stale = is_tmp || (s == "particles" && index >= particle_times_.size()) ||
                        (s == "fluid" && index >= fluid_times_.size());
     if (stale) fs::remove(entry.path(), ec);
+  }
+  // The averages' layout, from the last fluid snapshot kept.
+  averages_layout_.reset();
+  if (!fluid_times_.empty()) {
+    const fs::path last = dir_ / fluid_snapshot_name(fluid_times_.size() - 1);
+    if (h5::is_hdf5(last)) {
+      h5::File f = h5::File::open(last);
+      if (f.has_group("averages")) {
+        const h5::Group g = f.open_group("averages");
+        FluidAverages a;
+        a.start = g.double_attribute("start");
+        a.interval = g.double_attribute("interval");
+        for (const std::string& name : g.children()) {
+          if (name == "samples" || !g.has_dataset(name)) continue;
+          const h5::Dataset ds = g.open_dataset(name);
+          a.fields.push_back({name,
+                              ds.units(),
+                              ds.has_attribute("note") ? ds.string_attribute("note") : "",
+                              ds.rank() == 4 ? 3u : 1u,
+                              {}});
+        }
+        averages_layout_ = std::move(a);
+      }
+    }
   }
 }
 

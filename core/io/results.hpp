@@ -44,6 +44,10 @@ inline constexpr const char* checkpoint = "checkpoint.h5";
 inline constexpr const char* results_format = "fluidbed results";
 inline constexpr std::int64_t results_version = 1;
 
+//! Deflate level of the snapshot datasets (HDF5 shuffle + deflate, lossless; 0: uncompressed). Chosen
+//! by size against write time (docs/outputs.md, "Compression"; tools/bench_io).
+inline constexpr int snapshot_deflate_level = 1;
+
 //! A uniform fluid grid.
 struct FluidGrid {
   std::array<int, 3> cells{0, 0, 0};  //!< nx, ny, nz
@@ -54,13 +58,28 @@ struct FluidGrid {
   }
 };
 
+//! A named cell field, `width` values per cell (1 or 3), in the cell order of FluidSnapshot.
+struct CellField {
+  std::string name, units, note;
+  std::size_t width = 1;
+  std::vector<double> values;  //!< cells x width
+};
+
+//! Running time averages of cell fields (/output/averaging), written with a fluid snapshot.
+struct FluidAverages {
+  double start = 0.0, interval = 0.0;  //!< [s], of the case
+  std::int64_t samples = 0;            //!< samples in the means so far (0: every value NaN)
+  std::vector<CellField> fields;       //!< the same names, units and widths at every snapshot
+};
+
 //! Cell-centred fluid fields, cell (i, j, k) at flat index i + nx (j + ny k), so that the arrays are
 //! the C-order nz x ny x nx (x 3) arrays of results.h5.
 struct FluidSnapshot {
   FluidGrid grid;
-  std::vector<double> fluid_fraction;  //!< [-]
-  std::vector<double> pressure;        //!< p', the pressure without the hydrostatic head of the gas [Pa]
-  std::vector<Vec3> velocity;          //!< cell-centred interstitial gas velocity [m/s]
+  std::vector<double> fluid_fraction;     //!< [-]
+  std::vector<double> pressure;           //!< p', the pressure without the hydrostatic head of the gas [Pa]
+  std::vector<Vec3> velocity;             //!< cell-centred interstitial gas velocity [m/s]
+  std::optional<FluidAverages> averages;  //!< with /output/averaging: group /averages of the snapshot file
 };
 
 //! Time series: a time column and named columns of doubles, `width` values per sample (1 or 3).
@@ -139,6 +158,11 @@ class ResultsFolder {
   //! Writes snapshot number fluid_snapshot_count() of the fluid (atomic).
   void write_fluid_snapshot(double time, const FluidSnapshot& fluid);
 
+  //! The deflate level of the snapshots written from now on (0..9; default snapshot_deflate_level),
+  //! for measurements: the data read back is the same at every level.
+  void set_snapshot_deflate_level(int level);
+  int snapshot_deflate_level() const noexcept { return deflate_level_; }
+
   Series& series() noexcept { return series_; }
   const Series& series() const noexcept { return series_; }
   const std::vector<double>& particle_times() const noexcept { return particle_times_; }
@@ -165,12 +189,16 @@ class ResultsFolder {
 
  private:
   void write_xdmf() const;
+  void write_constants(h5::Group& particles) const;
 
   std::filesystem::path dir_;
   ResultsHeader header_;
   Series series_;
   std::vector<double> particle_times_, fluid_times_;
   nlohmann::json analysis_info_ = nlohmann::json::object();
+  //! The averages' layout (fields without values), from the fluid snapshots (or, on resume, the last kept one).
+  std::optional<FluidAverages> averages_layout_;
+  int deflate_level_ = io::snapshot_deflate_level;
 };
 
 //! Reads summary.json of a folder, or null if there is none (or it does not parse).

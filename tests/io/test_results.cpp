@@ -196,7 +196,39 @@ TEST_CASE("results folder: snapshots sorted by id, results.h5 layout, units ever
 
   std::vector<std::string> datasets;
   collect_datasets(f, "", datasets);
-  CHECK(datasets.size() == 14);  // particles 7, fluid 4, series 3
+  CHECK(datasets.size() == 18);  // particles 7 + 4 constants (rods), fluid 4, series 3
+  // The per-particle constants that particles.xdmf points at: diameter and length as fill values.
+  const Shape shape = out.header().shape;
+  CHECK(f.read_dataset<std::int64_t>("particles/constant/vertex") == [&] {
+    std::vector<std::int64_t> v(n);
+    for (std::size_t k = 0; k < n; ++k) v[k] = static_cast<std::int64_t>(k);
+    return v;
+  }());
+  CHECK(f.read_dataset<double>("particles/constant/diameter") == std::vector<double>(n, shape.diameter));
+  CHECK(f.read_dataset<double>("particles/constant/length") == std::vector<double>(n, shape.length));
+  {
+    const h5::Dataset d = f.open_dataset("particles/constant/diameter");
+    CHECK(H5Dget_storage_size(d.id()) == 0);  // no data stored
+    const auto scale = f.read_dataset<double>("particles/constant/glyph_scale");
+    REQUIRE(scale.size() == 3 * n);
+    CHECK((scale[3] == shape.length && scale[4] == shape.diameter && scale[5] == shape.diameter));
+  }
+  // The snapshot datasets are stored with shuffle + deflate (lossless: the checks above read them).
+  {
+    h5::File snap = h5::File::open(dir / io::ResultsFolder::particle_snapshot_name(1));
+    for (const char* name : {"id", "colour", "position", "velocity", "omega", "axis"}) {
+      INFO(name);
+      const h5::Dataset d = snap.open_dataset(name);
+      h5::Handle dcpl(H5Dget_create_plist(d.id()), H5Pclose);
+      REQUIRE(H5Pget_nfilters(dcpl.get()) == 2);
+      unsigned flags = 0, level = 0;
+      std::size_t nelem = 1;
+      CHECK(H5Pget_filter2(dcpl.get(), 0, &flags, &nelem, &level, 0, nullptr, nullptr) == H5Z_FILTER_SHUFFLE);
+      nelem = 1;
+      CHECK(H5Pget_filter2(dcpl.get(), 1, &flags, &nelem, &level, 0, nullptr, nullptr) == H5Z_FILTER_DEFLATE);
+      CHECK(level == static_cast<unsigned>(io::snapshot_deflate_level));
+    }
+  }
   for (const auto& name : datasets) {
     INFO(name);
     CHECK(f.open_dataset(name).has_attribute("units"));
@@ -207,6 +239,8 @@ TEST_CASE("results folder: snapshots sorted by id, results.h5 layout, units ever
   CHECK(xdmf.find("<Time Value=\"0.1\"/>") != std::string::npos);
   CHECK(xdmf.find("snapshots/particles_000002.h5:/axis") != std::string::npos);
   CHECK(xdmf.find("NumberOfElements=\"50\"") != std::string::npos);
+  CHECK(xdmf.find("results.h5:/particles/constant/vertex</DataItem></Topology>") != std::string::npos);
+  CHECK(xdmf.find("<Attribute Name=\"glyph_scale\" AttributeType=\"Vector\"") != std::string::npos);
   const std::string fxdmf = read_text_file(dir / "fluid.xdmf");
   CHECK(fxdmf.find("TopologyType=\"3DCoRectMesh\" Dimensions=\"5 4 3\"") != std::string::npos);
   CHECK(fxdmf.find("Dimensions=\"4 3 2 3\"") != std::string::npos);
