@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config          # toolchain (g++ 12, CMake 3.25 on Debian 12)
   libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2 libhdf5-dev
   python3 python3-numpy python3-h5py python3-matplotlib   # reference generator, plots, h5 checks
+  python3-paraview                          # tests/io/check_paraview.py: ParaView 5.11 reads the XDMF sidecars
   clang-format                              # tools/check_format.sh (clang-format 14 on Debian 12)
 )
 if [[ "${1:-}" == "--with-bench" ]]; then
