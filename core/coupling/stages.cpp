@@ -7,6 +7,7 @@
 #include "common/errors.hpp"
 #include "common/log.hpp"
 #include "common/text.hpp"
+#include "coupling/averaging.hpp"
 #include "coupling/coupling_parts.hpp"
 #include "io/hdf5.hpp"
 
@@ -143,8 +144,9 @@ class DepositionStage : public pipeline::CouplingStage {
 
 class FluidStage : public pipeline::CouplingStage {
  public:
-  explicit FluidStage(std::shared_ptr<CouplingParts> p) : p_(std::move(p)) {
+  FluidStage(std::shared_ptr<CouplingParts> p, const std::optional<AveragingConfig>& averaging) : p_(std::move(p)) {
     p_->handoff.pressure_drop = &pressure_drop_;
+    if (averaging) averages_.emplace(*averaging, p_->solver.grid(), p_->cfd_step, p_->particle_volume);
   }
   std::string name() const override { return "fluid"; }
   std::string describe() const override {
@@ -154,10 +156,10 @@ class FluidStage : public pipeline::CouplingStage {
            fluid::to_string(c.walls) + " walls, implicit drag, projection with PCG (tolerance " +
            printf_g(c.pressure_tolerance) + "), eps time derivative: " + fluid::to_string(c.eps_time_derivative) +
            "; inlet " + printf_g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + printf_g(c.ramp_time) +
-           " s)";
+           " s)" + (averages_ ? "; " + averages_->describe() : std::string());
   }
 
-  void step(ParticleStore&, double t) override {
+  void step(ParticleStore& particles, double t) override {
     CouplingParts& p = *p_;
     p.solver.step(p.cfd_step, t - p.cfd_step);
     const fluid::StepDiagnostics& d = p.solver.diagnostics();
@@ -175,6 +177,8 @@ class FluidStage : public pipeline::CouplingStage {
     Vec3 gas;
     for (std::size_t c = 0; c < u.size(); ++c) gas += (V * p.exchange.K[c]) * u[c];
     p.handoff.gas_drag_sum = gas;
+    // The particles have not moved since the sub-cycle ended at t: the state of the snapshots at t.
+    if (averages_ && averages_->due(t)) averages_->sample(t, p.solver.fluid_fraction(), u, particles, p.ranks);
   }
 
   //! Mean p' on the inlet plane z = 0 [Pa]: p'_0 - (dz/2) G_in per column of cells
@@ -245,6 +249,7 @@ class FluidStage : public pipeline::CouplingStage {
     f.fluid_fraction = p_->solver.fluid_fraction();
     f.pressure = p_->solver.pressure();
     f.velocity = p_->solver.cell_velocity();
+    if (averages_) f.averages = averages_->means();
     return f;
   }
 
@@ -267,6 +272,10 @@ class FluidStage : public pipeline::CouplingStage {
     g.set_attribute("pressure_drop_steps", static_cast<std::int64_t>(pressure_drop_.steps));
     g.set_attribute("pressure_drop_from", pressure_drop_.from);
     g.set_attribute("pressure_drop_to", pressure_drop_.to);
+    if (averages_) {
+      h5::Group a = g.create_group("averages");
+      averages_->save(a);
+    }
   }
   void load(const h5::Group& g) override {
     fluid::FluidState state;
@@ -286,6 +295,11 @@ class FluidStage : public pipeline::CouplingStage {
     pressure_drop_.steps = g.int_attribute("pressure_drop_steps");
     pressure_drop_.from = g.double_attribute("pressure_drop_from");
     pressure_drop_.to = g.double_attribute("pressure_drop_to");
+    if (averages_) {
+      if (!g.has_group("averages"))
+        throw InputError("checkpoint: /stages/fluid: no averages; the run was started without /output/averaging");
+      averages_->load(g.open_group("averages"));
+    }
   }
 
   nlohmann::json summary() const override {
@@ -313,6 +327,7 @@ class FluidStage : public pipeline::CouplingStage {
     s["max_abs_mass_balance_error_m3_s"] = max_abs_mass_balance_;
     s["max_cfl"] = max_cfl_;
     s["inlet_superficial_velocity_m_s"] = p.fluid_config.inlet_superficial_velocity();
+    if (averages_) s["averaging"] = averages_->summary();
     return s;
   }
 
@@ -326,6 +341,7 @@ class FluidStage : public pipeline::CouplingStage {
   double max_cfl_ = 0.0;
   double inlet_pressure_ = 0.0;  //!< plenum_pressure of the last fluid step [Pa]
   PressureDropMean pressure_drop_;
+  std::optional<FieldAverages> averages_;  //!< /output/averaging (checkpointed)
 };
 
 // ------------------------------------------------------------------------------------ interpolation
@@ -620,14 +636,20 @@ double CouplingParts::bed_weight_pressure() const {
 std::vector<std::unique_ptr<pipeline::CouplingStage>> make_stages(const Case& c, ParticleStore& particles,
                                                                   const ModelRegistry& registry) {
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages;
-  if (!c.has("/fluid")) return stages;
+  if (!c.has("/fluid")) {
+    if (c.has("/output/averaging"))
+      throw InputError(c.where("/output/averaging") +
+                       ": time averages are fields of the fluid grid; this case has no "
+                       "/fluid (set it to null)");
+    return stages;
+  }
   Hydrodynamics models = Hydrodynamics::from_json(registry, c.at("/hydrodynamics"), to_abi_shape(particles.shape),
                                                   c.where("/hydrodynamics"));
   enable_hydrodynamics(particles);
   // The order of the coupling step; each stage reads from the handoff only what an earlier one set.
   auto parts = std::make_shared<CouplingParts>(c, particles, std::move(models));
   stages.push_back(std::make_unique<DepositionStage>(parts));
-  stages.push_back(std::make_unique<FluidStage>(parts));
+  stages.push_back(std::make_unique<FluidStage>(parts, AveragingConfig::from_case(c)));
   stages.push_back(std::make_unique<InterpolationStage>(parts));
   stages.push_back(std::make_unique<ClosureStage>(parts));
   if (c.has("/verification/measure")) stages.push_back(make_verification_stage(c, parts, registry));
