@@ -10,6 +10,9 @@
 #include "../io/scratch.hpp"
 #include "common/files.hpp"
 #include "io/state_file.hpp"
+#include "common/errors.hpp"
+#include "coupling/stages.hpp"
+#include "registry/registry.hpp"
 #include "run/driver.hpp"
 
 namespace fluidbed::test {
@@ -94,6 +97,30 @@ inline std::filesystem::path small_bed_case(const std::filesystem::path& dir, st
 //! The case files of cases/verification.
 inline std::filesystem::path verification_case(const std::string& name) {
   return std::filesystem::path(FLUIDBED_SOURCE_DIR) / "cases" / "verification" / (name + ".json");
+}
+
+// Throws at a given coupling step: a run that dies after a checkpoint.
+class Crash : public pipeline::CouplingStage {
+ public:
+  explicit Crash(std::int64_t at) : at_(at) {}
+  std::string name() const override { return "crash"; }
+  std::string describe() const override { return "crash: test stage"; }
+  void step(ParticleStore&, double) override {
+    if (++calls_ == at_) throw RunError("simulated crash at coupling step " + std::to_string(calls_));
+  }
+  void save(h5::Group& g) const override { g.set_attribute("calls", calls_); }
+  void load(const h5::Group& g) override { calls_ = g.int_attribute("calls"); }
+
+ private:
+  std::int64_t at_, calls_ = 0;
+};
+
+inline pipeline::StageFactory coupling_with_crash(std::int64_t at) {
+  return [at](const Case& c, ParticleStore& p) {
+    auto stages = coupling::make_stages(c, p, plugin_registry());
+    stages.push_back(std::make_unique<Crash>(at));
+    return stages;
+  };
 }
 
 }  // namespace fluidbed::test

@@ -24,30 +24,6 @@ namespace {
 const std::vector<std::string> averaging = {"/output/snapshot_interval=0.002",
                                             "/output/averaging={\"start\": 0.01, \"interval\": 0.002}"};
 
-// Throws at a given coupling step: a run that dies after a checkpoint.
-class Crash : public pipeline::CouplingStage {
- public:
-  explicit Crash(std::int64_t at) : at_(at) {}
-  std::string name() const override { return "crash"; }
-  std::string describe() const override { return "crash: test stage"; }
-  void step(ParticleStore&, double) override {
-    if (++calls_ == at_) throw RunError("simulated crash at coupling step " + std::to_string(calls_));
-  }
-  void save(h5::Group& g) const override { g.set_attribute("calls", calls_); }
-  void load(const h5::Group& g) override { calls_ = g.int_attribute("calls"); }
-
- private:
-  std::int64_t at_, calls_ = 0;
-};
-
-pipeline::StageFactory coupling_with_crash(std::int64_t at) {
-  return [at](const Case& c, ParticleStore& p) {
-    auto stages = coupling::make_stages(c, p, plugin_registry());
-    stages.push_back(std::make_unique<Crash>(at));
-    return stages;
-  };
-}
-
 bool close(double a, double b) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   return std::fabs(a - b) <= 1e-12 * std::max({std::fabs(a), std::fabs(b), 1e-3});

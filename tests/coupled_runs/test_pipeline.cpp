@@ -39,30 +39,6 @@ bool mentions(const std::vector<std::string>& lines, const std::string& stage, c
   return false;
 }
 
-// Throws at a given coupling step: a run that dies after a checkpoint.
-class Crash : public pipeline::CouplingStage {
- public:
-  explicit Crash(std::int64_t at) : at_(at) {}
-  std::string name() const override { return "crash"; }
-  std::string describe() const override { return "crash: test stage"; }
-  void step(ParticleStore&, double) override {
-    if (++calls_ == at_) throw RunError("simulated crash at coupling step " + std::to_string(calls_));
-  }
-  void save(h5::Group& g) const override { g.set_attribute("calls", calls_); }
-  void load(const h5::Group& g) override { calls_ = g.int_attribute("calls"); }
-
- private:
-  std::int64_t at_, calls_ = 0;
-};
-
-pipeline::StageFactory coupling_with_crash(std::int64_t at) {
-  return [at](const Case& c, ParticleStore& p) {
-    auto stages = coupling::make_stages(c, p, plugin_registry());
-    stages.push_back(std::make_unique<Crash>(at));
-    return stages;
-  };
-}
-
 }  // namespace
 
 TEST_CASE(

@@ -22,35 +22,19 @@
 #include "io/state_file.hpp"
 #include "../io/scratch.hpp"
 #include "../same_results.hpp"
+#include "spawn.hpp"
 #include "tiny_case.hpp"
 
 using namespace fluidbed;
 using fluidbed::test::scratch;
 using fluidbed::test::check_same_results;
 using fluidbed::test::collect_datasets;
+using fluidbed::test::spawn;
 using fluidbed::test::tiny_case;
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 namespace {
-
-// Starts the fluidbed executable with `args` in folder `cwd`, stdout and stderr to files.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& out, const fs::path& err) {
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  if (::chdir(cwd.c_str()) != 0) ::_exit(126);
-  const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  ::dup2(o, 1);
-  ::dup2(e, 2);
-  std::vector<char*> argv;
-  static std::string exe = FLUIDBED_CLI;
-  argv.push_back(exe.data());
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  ::execv(exe.c_str(), argv.data());
-  ::_exit(127);
-}
 
 struct Cli {
   int status = -1;
