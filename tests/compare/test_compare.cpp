@@ -321,6 +321,42 @@ TEST_CASE("compare: a run with a bad override fails with its message, the others
   CHECK(table["tiny_0.5"]["action"] == "skipped");
 }
 
+namespace {
+
+// Starts `fluidbed compare sweep.json --threads 1 --no-plots` in `dir` in the background, its
+// stdout and stderr to `log`.out and `log`.err.
+pid_t start_compare(const fs::path& dir, const fs::path& log) {
+  std::vector<std::string> argv{kExe, "compare", "sweep.json", "--threads", "1", "--no-plots"};
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string out = log.string() + ".out", err = log.string() + ".err";
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, kExe.c_str(), &actions, nullptr, args.data(), environ);
+  fs::current_path(cwd);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+// Waits (30 s at most) until the run folder has a checkpoint and has simulated `t` seconds.
+bool wait_for_checkpoint(const fs::path& run, double t) {
+  for (int k = 0; k < 3000; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const json s = io::read_summary(run);
+    if (s.is_object() && s.value("simulated_time_s", 0.0) >= t && fs::exists(run / "checkpoint.h5")) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninterrupted one") {
   const fs::path dir = folder("resume");
   write_tiny_case(dir, 0.15);
@@ -329,27 +365,8 @@ TEST_CASE("compare: a stopped run is resumed and ends bit-identical to an uninte
   const fs::path out = dir / "runs" / "sweep", run = out / "runs" / "long_e";
 
   // Start the sweep, stop it (SIGTERM, as a scheduler does) after the run's second checkpoint.
-  std::vector<std::string> argv{kExe, "compare", "sweep.json", "--threads", "1", "--no-plots"};
-  std::vector<char*> args;
-  for (auto& a : argv) args.push_back(a.data());
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, (temp.root / "bg.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, (temp.root / "bg.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const fs::path cwd = fs::current_path();
-  fs::current_path(dir);
-  pid_t pid = -1;
-  REQUIRE(posix_spawn(&pid, kExe.c_str(), &actions, nullptr, args.data(), environ) == 0);
-  fs::current_path(cwd);
-  posix_spawn_file_actions_destroy(&actions);
-  bool reached = false;
-  for (int k = 0; k < 3000 && !reached; ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const json s = io::read_summary(run);
-    reached = s.is_object() && s.value("simulated_time_s", 0.0) >= 0.02 && fs::exists(run / "checkpoint.h5");
-  }
-  REQUIRE(reached);
+  const pid_t pid = start_compare(dir, temp.root / "bg");
+  REQUIRE(wait_for_checkpoint(run, 0.02));
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -404,27 +421,8 @@ TEST_CASE("compare: a run stopped by a signal of its own (exit 3) is resumable, 
   const fs::path out = dir / "runs" / "sweep", run = out / "runs" / "one";
 
   // Slurm's --signal reaches the run itself, not compare: SIGUSR1 to compare's child.
-  std::vector<std::string> argv{kExe, "compare", "sweep.json", "--threads", "1", "--no-plots"};
-  std::vector<char*> args;
-  for (auto& a : argv) args.push_back(a.data());
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, (temp.root / "sig.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, (temp.root / "sig.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const fs::path cwd = fs::current_path();
-  fs::current_path(dir);
-  pid_t pid = -1;
-  REQUIRE(posix_spawn(&pid, kExe.c_str(), &actions, nullptr, args.data(), environ) == 0);
-  fs::current_path(cwd);
-  posix_spawn_file_actions_destroy(&actions);
-  bool reached = false;
-  for (int k = 0; k < 3000 && !reached; ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const json s = io::read_summary(run);
-    reached = s.is_object() && s.value("simulated_time_s", 0.0) >= 0.01 && fs::exists(run / "checkpoint.h5");
-  }
-  REQUIRE(reached);
+  const pid_t pid = start_compare(dir, temp.root / "sig");
+  REQUIRE(wait_for_checkpoint(run, 0.01));
   pid_t child = -1;
   {
     std::ifstream children("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
