@@ -679,8 +679,12 @@ void check_models(json& c, const Validator& v, const ModelRegistry& registry, Er
     }
   }
   // docs/closures.md §9: the MP lift uses the MP drag's Table 2 coefficients; different overrides are suspicious.
-  if (h.contains("drag") && h.contains("lift") && h["drag"].is_object() && h["lift"].is_object() &&
-      h["drag"].value("model", "") == "sanjeevi_padding_mp" && h["lift"].value("model", "") == "sanjeevi_padding_mp") {
+  // (a model that is not a string was reported above: compare names only)
+  const auto model_is = [&](const char* family, const char* name) {
+    return h.contains(family) && h[family].is_object() && h[family].contains("model") &&
+           h[family]["model"].is_string() && h[family]["model"] == name;
+  };
+  if (model_is("drag", "sanjeevi_padding_mp") && model_is("lift", "sanjeevi_padding_mp")) {
     const json dc =
         h["drag"].contains("params") ? h["drag"]["params"].value("coefficients", json::object()) : json::object();
     const json lc =

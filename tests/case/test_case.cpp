@@ -416,6 +416,11 @@ TEST_CASE("hydrodynamic models are checked against the registry") {
   CHECK(errors_of(g, {}, &test_registry()) ==
         std::vector<std::string>{g + ": /hydrodynamics/drag: missing required key 'model' (Registered drag model.)",
                                  g + ": /hydrodynamics/lift: expected an object or null, got string \"test_lift\""});
+  // A model name of the wrong type is a case error naming the key (it once escaped as a JSON type error).
+  m["hydrodynamics"] = {{"drag", {{"model", 42}}}, {"lift", {{"model", "test_lift"}}}};
+  const std::string n = dir.write("n.json", m.dump());
+  CHECK(errors_of(n, {}, &test_registry()) ==
+        std::vector<std::string>{n + ": /hydrodynamics/drag/model: expected a string, got number 42"});
 }
 
 TEST_CASE("model parameters are completed in the merged case, and a model that refuses the shape is reported") {
