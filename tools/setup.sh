@@ -10,6 +10,7 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib   # reference generator, plots, h5 checks
   python3-paraview                          # tests/io/check_paraview.py: ParaView 5.11 reads the XDMF sidecars
   clang-format                              # tools/check_format.sh (clang-format 14 on Debian 12)
+  python3-jsonschema                        # tests/case/check_json_schema.py: editors' view of the case format
 )
 if [[ "${1:-}" == "--with-bench" ]]; then
   packages+=(liggghts openmpi-bin time)

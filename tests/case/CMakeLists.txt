@@ -7,3 +7,10 @@ add_dependencies(test_case fluidbed_test_plugins)
 if(TARGET fluidbed_standard_plugins)
   add_dependencies(test_case fluidbed_standard_plugins)
 endif()
+
+# `fluidbed check --print-json-schema` against Debian's python3-jsonschema (tools/setup.sh): a valid
+# draft 2020-12 schema that agrees with `fluidbed check` on the shipped and broken cases.
+add_test(NAME case:json_schema
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_json_schema.py $<TARGET_FILE:fluidbed>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/json_schema_check)
+set_tests_properties(case:json_schema PROPERTIES LABELS case TIMEOUT 300)
