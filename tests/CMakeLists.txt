@@ -1,5 +1,6 @@
 # Catch2 v2 suites, one executable per folder. Labels: every test gets its suite name; long
-# validation runs also get "long" and are excluded from the default `ctest -LE long` of .ci/run.
+# validation runs also get "long", the real-Slurm test (tests/cluster) "slurm"; both are excluded
+# from the default suite of tools/test.sh (`ctest -LE "long|slurm"`); .ci/run runs "slurm" after it.
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 

@@ -59,6 +59,13 @@ std::string json_value_description(const nlohmann::json& v) { return describe(v,
 
 std::string json_value_description_with_length(const nlohmann::json& v) { return describe(v, true); }
 
+std::string shell_quoted(const std::string& s) {
+  if (!s.empty() && s.find_first_of(" \t\n\"'\\$`*?[]{}()<>|&;#~!") == std::string::npos) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 std::vector<std::string> split(std::string_view text, char separator) {
   std::vector<std::string> out;
   std::string item;

@@ -35,6 +35,10 @@ std::string json_value_description_with_length(const nlohmann::json& v);
 //! `text` cut at every `separator`; empty pieces are kept ("a::b" -> a, "", b; "" -> one empty piece).
 std::vector<std::string> split(std::string_view text, char separator);
 
+//! `s` as one word for a POSIX shell: unchanged when it holds nothing the shell would expand or
+//! split, else in single quotes (for logged command lines and generated batch scripts).
+std::string shell_quoted(const std::string& s);
+
 //! A wall time for people: "12.3 s", "4 min 05 s", "2 h 07 min"; "?" if not finite or negative,
 //! "more than 100000 h" beyond.
 std::string duration_text(double seconds);

@@ -104,6 +104,20 @@ nlohmann::json bed_specification(const Case& c) {
   return spec;
 }
 
+bool bed_file_is_current(const Case& c) {
+  if (!c.has("/particles/initial/file")) return false;
+  try {
+    const std::filesystem::path file = bed_file(c);
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) return false;
+    const nlohmann::json info = io::read_particle_state_info(file);
+    return info.contains("specification") &&
+           specification_differences(info.at("specification"), bed_specification(c)).empty();
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 InitialBed initial_bed(const Case& c, int threads) {
   const ParticleBlock block = read_particle_block(c);
   if (block.count == 0 && !c.has("/particles/initial")) {  // an empty column (fluid verification)

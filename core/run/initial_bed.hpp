@@ -30,6 +30,11 @@ struct InitialBed {
 //! has a generate block, every generator key and /seed. Stored in the bed file (info/specification).
 nlohmann::json bed_specification(const Case& c);
 
+//! True if the case's bed file (/particles/initial/file) exists and stores the case's bed
+//! specification, so that a run loads it instead of generating it; false if it is missing, made for
+//! another case, stores no specification or cannot be read.
+bool bed_file_is_current(const Case& c);
+
 //! The particles to start from. Throws InputError (bad or mismatching bed file, missing file
 //! without generate), RunError (a generated bed that does not come to rest).
 InitialBed initial_bed(const Case& c, int threads);

@@ -25,6 +25,7 @@
 #include "io/manifest.hpp"
 #include "io/results.hpp"
 #include "registry/registry.hpp"
+#include "run/initial_bed.hpp"
 
 extern char** environ;
 
@@ -144,13 +145,6 @@ struct StopSignals {
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 };
-
-std::string quoted(const std::string& s) {
-  if (!s.empty() && s.find_first_of(" \t\"'\\$`") == std::string::npos) return s;
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 // The last "error: ..." line the process wrote after `offset`, else its last non-empty line.
 std::string last_error_line(const fs::path& log, std::uintmax_t offset) {
@@ -296,7 +290,7 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
     }
     argv.insert(argv.end(), {"--threads", std::to_string(threads)});
     std::string command;
-    for (const auto& a : argv) command += (command.empty() ? "" : " ") + quoted(a);
+    for (const auto& a : argv) command += (command.empty() ? "" : " ") + shell_quoted(a);
     {
       std::ofstream header(log, std::ios::app);
       header << "==== fluidbed compare, " << io::utc_timestamp() << ": " << command << "\n";
@@ -429,6 +423,42 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
     }
   }
   return outcomes;
+}
+
+void make_beds(const Sweep& sweep, const fs::path& out, int threads) {
+  std::map<fs::path, const PlannedRun*> beds;  // each file once, made by the first run that uses it
+  for (const auto& plan : sweep.runs) {
+    const FolderState state = folder_state(run_dir(out, plan.name));
+    if (state == FolderState::finished || state == FolderState::resumable) continue;
+    const fs::path bed = generated_bed(planned_case(plan));
+    if (!bed.empty()) beds.emplace(bed, &plan);
+  }
+  if (beds.empty()) spdlog::info("compare --beds: no run that starts afresh generates a bed file");
+  for (const auto& [file, plan] : beds) {
+    const auto started = Clock::now();
+    const run::InitialBed bed = run::initial_bed(planned_case(*plan), threads);
+    const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+    if (bed.provenance.value("source", "") == "generated")
+      spdlog::info("compare --beds: {}: generated for {} in {}", file.string(), plan->name, duration_text(wall));
+    else
+      spdlog::info("compare --beds: {}: present and made from the specification of {}", file.string(), plan->name);
+  }
+}
+
+Sweep only_runs(const Sweep& sweep, const std::vector<std::string>& names) {
+  std::vector<std::string> all;
+  for (const auto& r : sweep.runs) all.push_back(r.name);
+  Sweep out = sweep;
+  out.runs.clear();
+  for (const auto& r : sweep.runs)
+    if (std::find(names.begin(), names.end(), r.name) != names.end()) out.runs.push_back(r);
+  for (const auto& n : names)
+    if (std::find(all.begin(), all.end(), n) == all.end()) {
+      const std::string near = closest_match(n, all);
+      throw InputError("fluidbed compare --run: " + sweep.file.string() + " has no run '" + n + "'" +
+                       (near.empty() ? "" : "; did you mean '" + near + "'?") + " (runs: " + join(all) + ")");
+    }
+  return out;
 }
 
 std::vector<PlanLine> dry_run(const Sweep& sweep, const fs::path& out) {

@@ -81,6 +81,16 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
 //! True if the last run_sweep() was stopped by SIGINT, SIGTERM or SIGUSR1.
 bool interrupted();
 
+//! `compare --beds` (the bed job of --backend slurm): makes the bed file of every run that starts
+//! afresh and generates one (/particles/initial/file with generate), one run per file, or checks
+//! that it is present and made from its case's specification; one log line per file. Throws
+//! InputError (a case that does not load) or RunError (a bed that does not come to rest).
+void make_beds(const Sweep& sweep, const std::filesystem::path& out, int threads);
+
+//! The sweep with only the named runs (`compare --run`). Throws InputError naming a run the sweep
+//! does not have, with a did-you-mean and the run names.
+Sweep only_runs(const Sweep& sweep, const std::vector<std::string>& names);
+
 //! One line per run for `--dry-run`: what would happen and whether its case is valid.
 struct PlanLine {
   std::string run, case_name, action, error;

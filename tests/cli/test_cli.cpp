@@ -277,7 +277,8 @@ TEST_CASE("check: silent on success, every error on stderr, the merged case on r
   CHECK(bad_input({"check", "/no/such/case.json"}) == "error: /no/such/case.json: cannot open case file: no such file");
   CHECK(bad_input({"check"}) ==
         "error: fluidbed check: expected the case file; usage: fluidbed check CASE.json [--set "
-        "/json/pointer=value ...] [--print-merged] | fluidbed check --print-reference | --print-schema");
+        "/json/pointer=value ...] [--print-merged] | fluidbed check --print-reference | --print-schema | "
+        "--print-json-schema");
   CHECK(bad_input({"check", ok, "--set", "/time/end=soon"}) ==
         "error: --set: /time/end: expected a number, got string \"soon\"");
 }

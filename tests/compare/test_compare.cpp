@@ -643,3 +643,153 @@ TEST_CASE("compare: durations print in s, min and h, and a rate near zero gives 
   CHECK(sweep::duration_text(-1.0) == "?");
   CHECK(sweep::duration_text(std::numeric_limits<double>::infinity()) == "?");
 }
+
+// ------------------------------------------------------------------------------ --backend slurm
+// Without a cluster: sbatch and squeue are small scripts that record their arguments and answer as
+// Slurm does (the real Slurm is tests/cluster/test_slurm.sh, label slurm).
+
+namespace {
+
+//! Fake sbatch (prints job ids 1, 2, ... or, with FAKE_SBATCH_FAIL set, refuses) and squeue (prints
+//! FAKE_QUEUE, "%F %K %T" lines) in DIR/bin; returns the environment assignment that puts them first.
+std::string fake_slurm(const fs::path& dir) {
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  write(bin / "sbatch",
+        "#!/bin/sh\n"
+        "echo \"$@\" >> \"$(dirname \"$0\")/sbatch_calls\"\n"
+        "if [ -n \"$FAKE_SBATCH_FAIL\" ]; then echo 'sbatch: error: invalid partition specified: nosuch' >&2; exit 1; "
+        "fi\n"
+        "n=$(cat \"$(dirname \"$0\")/next_id\" 2>/dev/null || echo 1)\n"
+        "echo $((n + 1)) > \"$(dirname \"$0\")/next_id\"\n"
+        "echo \"$n\"\n");
+  write(bin / "squeue", "#!/bin/sh\nprintf '%b' \"$FAKE_QUEUE\"\n");
+  fs::permissions(bin / "sbatch", fs::perms::owner_all);
+  fs::permissions(bin / "squeue", fs::perms::owner_all);
+  return "PATH=" + quote(bin.string()) + ":\"$PATH\"";
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("compare --backend slurm: the scripts, the submission, never a run twice, and the tasks' own command") {
+  const fs::path dir = folder("slurm");
+  write_tiny_case(dir);
+  // Two runs that share one bed (the series interval is not part of the bed's specification).
+  write(
+      dir / "sweep.json",
+      R"({"name": "s", "groups": [{"cases": {"tiny": "tiny.json"}, "sweep": {"/output/series_interval": [0.002, 0.004]}}]})");
+  const fs::path out = fs::canonical(dir) / "runs" / "s";
+  const std::string env = fake_slurm(dir);
+
+  // --dry-run: both scripts on stdout, nothing written, sbatch not called.
+  const Result plan =
+      run_fluidbed({"compare", "sweep.json", "--backend", "slurm", "--dry-run", "--partition", "short", "--time",
+                    "1:00:00", "--cpus-per-task", "2", "--jobs", "1", "--sbatch=--account=abc"},
+                   dir, env);
+  INFO(plan.err);
+  REQUIRE(plan.rc == 0);
+  for (const char* line :
+       {"#SBATCH --array=0-1%1", "#SBATCH --partition=short", "#SBATCH --time=1:00:00", "#SBATCH --cpus-per-task=2",
+        "#SBATCH --account=abc", "#SBATCH --signal=USR1@120", "#SBATCH --requeue", "#SBATCH --job-name=fluidbed-s-beds",
+        "exec srun --ntasks=1 --cpus-per-task=2 "})
+    CHECK_THAT(plan.out, Catch::Contains(line));
+  CHECK_THAT(plan.out, Catch::Contains(" --run \"$run\" --threads 2"));
+  CHECK_THAT(plan.out, Catch::Contains(" --beds --threads 2"));
+  CHECK_THAT(plan.out, Catch::Contains("#SBATCH --output=" + (out / "logs").string() + "/slurm-%A_%a.out"));
+  CHECK(!fs::exists(out / "slurm"));
+  CHECK(!fs::exists(dir / "bin" / "sbatch_calls"));
+
+  // Submission: the bed job, then the array after it.
+  const Result first = run_fluidbed({"compare", "sweep.json", "--backend", "slurm", "--time", "30"}, dir, env);
+  INFO(first.err);
+  REQUIRE(first.rc == 0);
+  CHECK_THAT(first.out, Catch::Contains("submitted bed job 1: 1 bed file"));
+  CHECK_THAT(first.out, Catch::Contains("submitted job array 2: 2 runs (tasks 0-1), after bed job 1"));
+  const auto calls = lines_of(read_text_file(dir / "bin" / "sbatch_calls"));
+  REQUIRE(calls.size() == 2);
+  CHECK(calls[0] == "--parsable " + (out / "slurm" / "beds.sbatch").string());
+  CHECK(calls[1] ==
+        "--parsable --dependency=afterok:1 --kill-on-invalid-dep=yes " + (out / "slurm" / "runs.sbatch").string());
+  CHECK(read_text_file(out / "slurm" / "runs.txt") == "tiny_0.002\ntiny_0.004\n");
+  CHECK(read_json(out / "slurm" / "submitted.json")["submissions"][0]["runs_job"] == "2");
+  CHECK_THAT(read_text_file(out / "slurm" / "runs.sbatch"), Catch::Contains("#SBATCH --time=30\n"));
+
+  // Queued (squeue lists them): nothing is submitted again.
+  const Result queued = run_fluidbed({"compare", "sweep.json", "--backend", "slurm"}, dir,
+                                     env + " FAKE_QUEUE='2 0 RUNNING\\n2 1 PENDING\\n'");
+  INFO(queued.err);
+  CHECK(queued.rc == 0);
+  CHECK_THAT(queued.out, Catch::StartsWith("nothing to submit: 0 finished, 2 still queued"));
+  CHECK(lines_of(read_text_file(dir / "bin" / "sbatch_calls")).size() == 2);
+
+  // What the bed job and task 0 run: the bed, then one run, here; no table (that is --report's).
+  const Result beds = run_fluidbed({"compare", "sweep.json", "--beds", "--threads", "1"}, dir);
+  INFO(beds.err);
+  CHECK(beds.rc == 0);
+  CHECK_THAT(beds.err, Catch::Contains("bed.h5: generated for tiny_0.002"));
+  const Result task = run_fluidbed({"compare", "sweep.json", "--run", "tiny_0.002", "--threads", "1"}, dir);
+  INFO(task.err);
+  CHECK(task.rc == 0);
+  CHECK(task.out == "tiny_0.002: ran, finished\n");
+  CHECK(read_json(out / "runs" / "tiny_0.002" / "manifest.json")["bed"]["source"] == "file");
+  CHECK(!fs::exists(out / "runs" / "tiny_0.004"));
+  CHECK(!fs::exists(out / "table.md"));
+
+  // The queue is empty again: only the unfinished run goes, without a bed job (its bed is made).
+  const Result again = run_fluidbed({"compare", "sweep.json", "--backend", "slurm"}, dir, env);
+  INFO(again.err);
+  CHECK(again.rc == 0);
+  CHECK_THAT(again.out, Catch::Contains("submitted job array 3: 1 run (tasks 1); logs"));
+  CHECK_THAT(again.out, !Catch::Contains("bed job"));
+  CHECK_THAT(read_text_file(out / "slurm" / "runs.sbatch"), Catch::Contains("#SBATCH --array=1\n"));
+  CHECK(read_json(out / "slurm" / "submitted.json")["submissions"].size() == 2);
+
+  // sbatch refuses: its message, exit 1.
+  const Result refused = run_fluidbed({"compare", "sweep.json", "--backend", "slurm", "--partition", "nosuch"}, dir,
+                                      env + " FAKE_SBATCH_FAIL=1");
+  CHECK(refused.rc == 1);
+  CHECK_THAT(refused.err,
+             Catch::Contains("sbatch refused the job array: sbatch: error: invalid partition specified: nosuch"));
+  // No sbatch on PATH.
+  const fs::path empty = dir / "empty_bin";
+  fs::create_directories(empty);
+  const Result missing =
+      run_fluidbed({"compare", "sweep.json", "--backend", "slurm"}, dir, "PATH=" + quote(empty.string()));
+  CHECK(missing.rc == 1);
+  CHECK_THAT(missing.err, Catch::Contains("cannot run squeue"));
+}
+
+TEST_CASE("compare --backend slurm: bad options are one line each, exit 2") {
+  const fs::path dir = folder("slurm_bad");
+  write_tiny_case(dir);
+  write(dir / "sweep.json", R"({"name": "s", "groups": [{"cases": {"tiny": "tiny.json"}}]})");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--backend", "pbs"}, "--backend: unknown backend 'pbs'; valid: local, slurm"},
+      {{"--partition", "short"}, "--partition: only with --backend slurm"},
+      {{"--backend", "slurm", "--time", "1h"}, "--time: '1h' is not a Slurm time; expected M, M:S, H:M:S"},
+      {{"--backend", "slurm", "--partition", "a b"}, "--partition: 'a b' is not a partition name"},
+      {{"--backend", "slurm", "--sbatch=--array=0-3"}, "--sbatch: --array is written by compare itself"},
+      {{"--backend", "slurm", "--sbatch=account"}, "--sbatch: 'account' is not one sbatch long option"},
+      {{"--backend", "slurm", "--cpus-per-task", "0"}, "--cpus-per-task: expected 1 to 4096, got 0"},
+      {{"--run", "tinny"}, "--run: sweep.json has no run 'tinny'; did you mean 'tiny'? (runs: tiny)"},
+      {{"--run", "tiny", "--backend", "slurm"}, "--run: runs here, without --backend slurm, --dry-run or --report"},
+      {{"--beds", "--report"}, "--beds: runs here, without --backend slurm, --dry-run or --report"},
+  };
+  for (const auto& [args, message] : cases) {
+    std::vector<std::string> argv{"compare", "sweep.json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const Result r = run_fluidbed(argv, dir);
+    INFO(argv[2] << " " << (argv.size() > 3 ? argv[3] : "") << ": " << r.err);
+    CHECK(r.rc == 2);
+    CHECK_THAT(r.err, Catch::Contains(message));
+    CHECK(lines_of(r.err).size() == 1);
+  }
+  CHECK(!fs::exists(dir / "runs" / "s" / "slurm"));
+}

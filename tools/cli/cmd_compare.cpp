@@ -1,12 +1,13 @@
-// `fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]`
-//                                                                                 (docs/design.md §4)
+// `fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]
+//                   [--run NAME]... [--beds] [--backend local|slurm ...]`   (docs/design.md §4)
 // Runs the runs of a sweep file (docs/study.md) as separate `fluidbed run` processes, J at a time,
 // skipping finished ones and resuming unfinished ones; writes the table (OUT/table.{csv,md},
 // OUT/compare.json) and the plots (OUT/plots/, tools/plots/plot_sweep.py with /usr/bin/python3),
 // and prints the Markdown table on stdout. --report runs nothing: the table and plots of what the
 // folders hold now (a sweep in progress, or one stopped to be resumed later). Exit status: 0 every run finished, 1 some did not (the
 // table says which and why), 2 a bad sweep file or usage, 3 stopped by SIGINT, SIGTERM or SIGUSR1
-// (passed on to the running runs, which checkpoint; the same command resumes them).
+// (passed on to the running runs, which checkpoint; the same command resumes them). With
+// --backend slurm the runs become a Slurm job array instead (sweep/slurm.hpp, docs/cluster.md).
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,6 +23,7 @@
 #include "common/errors.hpp"
 #include "common/log.hpp"
 #include "sweep/runner.hpp"
+#include "sweep/slurm.hpp"
 #include "sweep/sweep.hpp"
 #include "sweep/table.hpp"
 
@@ -91,27 +93,109 @@ int make_plots(const fs::path& exe, const fs::path& out) {
   return 1;
 }
 
+// `--backend slurm`: the plan, then the scripts (--dry-run) or their submission.
+int compare_on_slurm(const sweep::Sweep& s, const fs::path& out, const Args& args, int cpus, long jobs) {
+  sweep::SlurmOptions o;
+  o.out = out;
+  o.executable = this_executable();
+  o.cpus_per_task = cpus;
+  if (args.has("--jobs")) o.max_running = static_cast<int>(jobs);
+  if (auto p = args.value("--partition")) {
+    sweep::check_slurm_partition(*p);
+    o.partition = *p;
+  }
+  if (auto t = args.value("--time")) {
+    sweep::check_slurm_time(*t);
+    o.time = *t;
+  }
+  for (const auto& e : args.values("--sbatch")) {
+    sweep::check_sbatch_option(e);
+    o.extra.push_back(e);
+  }
+  bool invalid = false;
+  for (const auto& l : sweep::dry_run(s, out))
+    if (l.action == "invalid") {
+      spdlog::error("compare: {}: invalid case: {}", l.run, l.error);
+      invalid = true;
+    }
+  const sweep::SlurmPlan plan = sweep::plan_slurm(s, o);
+  for (const auto& r : plan.refused) spdlog::error("compare: refused: {}; move the folder away or rename the run", r);
+  spdlog::info("compare: {} runs in {}: {} to submit, {} finished, {} still queued{}{}", s.runs.size(), out.string(),
+               plan.tasks.size(), plan.skipped.size(), plan.queued.size(), plan.queued.empty() ? "" : ": ",
+               join(plan.queued));
+  if (args.flag("--dry-run")) {
+    if (!plan.beds_script.empty())
+      std::cout << "# ---- " << (out / "slurm" / "beds.sbatch").string() << "\n" << plan.beds_script;
+    if (!plan.runs_script.empty())
+      std::cout << "# ---- " << (out / "slurm" / "runs.sbatch").string() << "\n" << plan.runs_script;
+    if (plan.tasks.empty()) std::cout << "# nothing to submit\n";
+    return invalid ? 2 : 0;
+  }
+  if (invalid)
+    throw InputError("fluidbed compare: some cases of " + s.file.string() +
+                     " are invalid (above); nothing was submitted");
+  if (plan.tasks.empty()) {
+    std::cout << "nothing to submit: " << plan.skipped.size() << " finished, " << plan.queued.size()
+              << " still queued; the table: fluidbed compare " << s.file.string() << " --out " << out.string()
+              << " --report\n";
+    return plan.refused.empty() ? 0 : 1;
+  }
+  for (const auto& line : sweep::submit_slurm(s, o, plan)) std::cout << "submitted " << line << "\n";
+  std::cout << "follow with: squeue --me; the table as the runs end: fluidbed compare " << s.file.string() << " --out "
+            << out.string() << " --report\n";
+  return plan.refused.empty() ? 0 : 1;
+}
+
+// `--run NAME ...` (each task of a Slurm array runs one): start, resume or skip those runs; the
+// sweep's table is --report's.
+int compare_runs(const sweep::Sweep& s, const sweep::RunnerOptions& options) {
+  const auto outcomes = sweep::run_sweep(s, options);
+  bool all_finished = true;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const auto state = sweep::folder_state(sweep::run_dir(options.out, s.runs[i].name));
+    all_finished = all_finished && state == sweep::FolderState::finished;
+    std::cout << s.runs[i].name << ": " << outcomes[i].action << ", " << sweep::to_string(state)
+              << (outcomes[i].error.empty() ? "" : " (" + outcomes[i].error + ")") << "\n";
+  }
+  if (sweep::interrupted()) return 3;
+  for (const auto& o : outcomes)
+    if (o.exit_code == 3) return 3;  // stopped by a signal sent to the run itself
+  return all_finished ? 0 : 1;
+}
+
 }  // namespace
 
 int cmd_compare(const Tokens& tokens) {
   const ArgSpec spec{
       "compare",
       {{"--out", "DIR", "the sweep's folder (default runs/<sweep name>)"},
-       {"--jobs", "J", "runs at a time (default 1)"},
+       {"--jobs", "J", "runs at a time (default 1; with slurm: array tasks at a time, default as the cluster allows)"},
        {"--threads", "T", "threads per run (default the cores / J)"},
-       {"--dry-run", "", "print what would be run, resumed or skipped, and check every case; run nothing"},
+       {"--dry-run", "",
+        "print what would be run, resumed or skipped, and check every case (slurm: print the scripts)"},
        {"--report", "", "the table and plots of what the folders hold now; run nothing"},
-       {"--no-plots", "", "skip the figures (tools/plots/plot_sweep.py)"}},
+       {"--no-plots", "", "skip the figures (tools/plots/plot_sweep.py)"},
+       {"--run", "NAME", "only this run of the sweep (repeatable); no table (that is --report's)"},
+       {"--beds", "", "make the bed files that the runs starting afresh generate, then stop"},
+       {"--backend", "local|slurm", "local: run here (default); slurm: submit a job array (docs/cluster.md)"},
+       {"--partition", "P", "slurm: sbatch --partition"},
+       {"--time", "T", "slurm: sbatch --time per run (e.g. 12:00:00); the run checkpoints before it"},
+       {"--cpus-per-task", "C", "slurm: CPUs and threads per run (default --threads, else 1)"},
+       {"--sbatch", "OPTION", "slurm: one more sbatch option, e.g. --sbatch=--account=abc (repeatable)"}},
       1,
       1,
-      "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots]",
+      "fluidbed compare SWEEP.json [--out DIR] [--jobs J] [--threads T] [--dry-run | --report] [--no-plots] "
+      "[--run NAME]... | fluidbed compare SWEEP.json --backend slurm [--partition P] [--time T] "
+      "[--cpus-per-task C] [--sbatch OPTION]... [--dry-run | --report]",
       "Runs the runs of a sweep file as separate `fluidbed run` processes, skipping finished ones and\n"
       "resuming stopped ones; writes the table and plots and prints the table (docs/study.md).\n"
-      "SIGINT, SIGTERM and SIGUSR1 are passed on to the running runs, which checkpoint (exit 3).",
+      "SIGINT, SIGTERM and SIGUSR1 are passed on to the running runs, which checkpoint (exit 3).\n"
+      "--backend slurm writes a bed job and a job array (one task per run still to do) into OUT/slurm\n"
+      "and submits them with sbatch; the same command resubmits what is not finished (docs/cluster.md).",
       "  SWEEP.json  the sweep file\n",
       "fluidbed compare cases/mema2020/sweep.json --jobs 2",
-      "0 every run finished, 1 some did not (the table says which and why), 2 a bad sweep file or usage,\n"
-      "3 stopped by a signal (the runs checkpointed; the same command resumes them)"};
+      "0 every run finished (slurm: submitted), 1 some did not (the table says which and why), 2 a bad sweep\n"
+      "file or usage, 3 stopped by a signal (the runs checkpointed; the same command resumes them)"};
   const Args args(spec, tokens);
   const long jobs = args.integer("--jobs", 1);
   if (jobs < 1 || jobs > 1024)
@@ -122,6 +206,17 @@ int cmd_compare(const Tokens& tokens) {
     if (t < 1 || t > 4096) throw InputError("fluidbed compare --threads: expected 1 to 4096, got " + std::to_string(t));
     requested_threads = static_cast<int>(t);
   }
+  const std::string backend = args.value("--backend").value_or("local");
+  if (backend != "local" && backend != "slurm")
+    throw InputError("fluidbed compare --backend: unknown backend '" + backend + "'; valid: local, slurm");
+  if (backend == "local")
+    for (const char* o : {"--partition", "--time", "--cpus-per-task", "--sbatch"})
+      if (args.has(o)) throw InputError(std::string("fluidbed compare ") + o + ": only with --backend slurm");
+  const bool only = args.has("--run"), beds = args.flag("--beds");
+  if ((only || beds) && (backend == "slurm" || args.flag("--dry-run") || args.flag("--report")))
+    throw InputError(std::string("fluidbed compare ") + (beds ? "--beds" : "--run") +
+                     ": runs here, without --backend slurm, --dry-run or --report");
+  if (only && beds) throw InputError("fluidbed compare: --run and --beds exclude each other");
 
   const sweep::Sweep s = sweep::load_sweep(args.positional()[0]);
   const fs::path out = args.value("--out") ? fs::path(*args.value("--out")) : fs::path("runs") / s.name;
@@ -129,6 +224,17 @@ int cmd_compare(const Tokens& tokens) {
   if (args.flag("--dry-run") && args.flag("--report"))
     throw InputError(
         "fluidbed compare: --dry-run and --report exclude each other (the plan, or the table of what ran)");
+  if (backend == "slurm" && !args.flag("--report")) {
+    long cpus = requested_threads.value_or(1);
+    if (args.has("--cpus-per-task")) cpus = args.integer("--cpus-per-task", 1);
+    if (cpus < 1 || cpus > 4096)
+      throw InputError("fluidbed compare --cpus-per-task: expected 1 to 4096, got " + std::to_string(cpus));
+    return compare_on_slurm(s, out, args, static_cast<int>(cpus), jobs);
+  }
+  if (beds) {
+    sweep::make_beds(s, out, sweep::threads_per_run(1, requested_threads));
+    return 0;
+  }
   if (args.flag("--dry-run")) {
     const auto lines = sweep::dry_run(s, out);
     bool invalid = false;
@@ -151,6 +257,8 @@ int cmd_compare(const Tokens& tokens) {
   if (options.jobs * options.threads > cores)
     spdlog::warn("compare: {} jobs x {} threads = {} exceeds the {} cores available; the runs will compete for them",
                  options.jobs, options.threads, options.jobs * options.threads, cores);
+
+  if (only) return compare_runs(sweep::only_runs(s, args.values("--run")), options);
 
   const bool report = args.flag("--report");
   const auto outcomes =
