@@ -19,7 +19,8 @@ step() { echo "slurm test: $*" >&2; }
 [[ $(id -u) == 0 ]] || fail "munged, slurmctld and slurmd are started as root here (run as root, as CI does)"
 if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! command -v munged >/dev/null; then
   step "installing slurm-wlm and munge (Debian)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge >&2 ||
+  export DEBIAN_FRONTEND=noninteractive
+  { apt-get update -qq && apt-get install -y -qq --no-install-recommends slurm-wlm munge; } >&2 ||
     fail "cannot install slurm-wlm and munge with apt-get"
 fi
 

@@ -302,6 +302,14 @@ class install(unittest.TestCase):
                 self.assertTrue(os.path.realpath(lib).startswith(os.path.realpath(prefix)), lib)
             ref = fluidbed.evaluate("drag", "gidaspow", "sphere:0.0053", 1.2, 1.568e-5, [0, 0, 1], None, 0.6)
             self.assertEqual(beta, ref["beta"].tolist())
+            # The plot scripts, where the installed `fluidbed compare` looks for them; they run from there.
+            plots = os.path.join(prefix, "share", "fluidbed", "plots")
+            for f in ("fluidbed_plots.py", "plot_run.py", "plot_sweep.py"):
+                self.assertTrue(os.path.isfile(os.path.join(plots, f)), f)
+            p = subprocess.run([sys.executable, os.path.join(plots, "plot_run.py"), "nowhere"], capture_output=True,
+                               text=True, cwd=prefix)
+            self.assertEqual(p.returncode, 1, p.stderr)
+            self.assertIn("not a readable fluidbed results folder", p.stderr)
 
 
 if __name__ == "__main__":
