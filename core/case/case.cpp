@@ -702,7 +702,8 @@ Case validated_case(json merged, const fs::path& file, Provenance prov, std::vec
 
 }  // namespace
 
-Case load_case(const fs::path& file, const std::vector<std::string>& overrides, const ModelRegistry* registry) {
+Case load_case(const fs::path& file, const std::vector<std::string>& overrides, const ModelRegistry* registry,
+               const std::vector<fs::path>& overlays) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     throw InputError(file.string() +
@@ -716,6 +717,21 @@ Case load_case(const fs::path& file, const std::vector<std::string>& overrides, 
   json merged = json::object();
   Provenance prov;
   for (const auto& layer : layers) merge_tracked(merged, layer.document, "", layer.name, prov);
+  for (const auto& overlay : overlays) {
+    const std::string name = overlay.string();
+    if (!fs::is_regular_file(overlay, ec))
+      throw InputError("--overlay " + name + ": cannot open the overlay file: " +
+                       (fs::exists(overlay, ec) ? "not a regular file" : "no such file"));
+    const json doc = parse_json_text(read_text_file(overlay), name);
+    if (!doc.is_object())
+      throw InputError("--overlay " + name + ": expected a JSON object (a merge patch on the case), got " +
+                       json_value_description_with_length(doc));
+    if (doc.contains("extends"))
+      throw InputError("--overlay " + name +
+                       ": /extends: an overlay is a merge patch on the case and extends nothing; remove the key");
+    merge_tracked(merged, doc, "", name, prov);
+    sources.push_back(overlay);
+  }
   ErrorList errors;
   for (const auto& text : overrides) {
     try {

@@ -61,14 +61,15 @@ class Case {
   std::vector<std::filesystem::path> sources_;
 };
 
-//! Loads a case: reads `file` and its extends chain, applies the --set overrides
-//! ("/json/pointer=value", value parsed as JSON when it parses, else taken as a string), validates
-//! against the schema and fills defaults. With a registry, /hydrodynamics/* model names and
-//! parameters are checked against the plugins' schemas and each model is created once for the
-//! case's particle shape (so a model that refuses the shape is reported here); without one, only
-//! their structure is checked. Throws InputError with every problem.
+//! Loads a case: reads `file` and its extends chain, applies the overlays (--overlay: JSON merge
+//! patches from files, RFC 7386, in order; paths in them are relative to the overlay file), then
+//! the --set overrides ("/json/pointer=value", value parsed as JSON when it parses, else taken as a
+//! string), validates against the schema and fills defaults. With a registry, /hydrodynamics/*
+//! model names and parameters are checked against the plugins' schemas and each model is created
+//! once for the case's particle shape (so a model that refuses the shape is reported here); without
+//! one, only their structure is checked. Throws InputError with every problem.
 Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {},
-               const ModelRegistry* registry = nullptr);
+               const ModelRegistry* registry = nullptr, const std::vector<std::filesystem::path>& overlays = {});
 
 //! /particles/initial/file resolved (Case::path_of) with `{seed}` replaced by /seed: the bed file
 //! of the case, one per seed when the name holds the placeholder.

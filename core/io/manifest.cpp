@@ -45,6 +45,9 @@ nlohmann::json make_manifest(const ManifestInput& in) {
   m["command_line"] = in.command_line;
   m["case_file"] =
       in.case_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::filesystem::absolute(in.case_file).string());
+  m["overlays"] = nlohmann::json::array();
+  for (const auto& f : in.overlays)
+    m["overlays"].push_back({{"file", std::filesystem::absolute(f).string()}, {"sha256", sha256_file(f)}});
   m["overrides"] = in.overrides;
   m["bed"] = in.bed;
   m["resumes"] = nlohmann::json::array();

@@ -720,7 +720,7 @@ std::filesystem::path default_results_dir(const std::filesystem::path& case_file
 RunResult run_case(const RunOptions& options) {
   // Everything that can be checked is checked before the first file is written; the models are
   // checked against the plugin registry (names, parameters, the shape they accept).
-  const Case c = load_case(options.case_file, options.overrides, &plugin_registry());
+  const Case c = load_case(options.case_file, options.overrides, &plugin_registry(), options.overlays);
   const pipeline::StageFactory make_stages = options.stages ? options.stages : coupling::stage_factory();
   make_schedule(c, false);
   const int threads = choose_threads(options.threads);
@@ -740,6 +740,7 @@ RunResult run_case(const RunOptions& options) {
   io::ManifestInput mi;
   mi.case_file = options.case_file;
   mi.command_line = options.command_line;
+  mi.overlays = options.overlays;
   mi.overrides = options.overrides;
   mi.threads = threads;
   mi.seed = c.integer("/seed");

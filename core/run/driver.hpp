@@ -26,11 +26,12 @@ namespace fluidbed::run {
 
 struct RunOptions {
   std::filesystem::path case_file;
-  std::vector<std::string> overrides;        //!< "--set /json/pointer=value" arguments (without --set)
-  std::optional<std::filesystem::path> out;  //!< results folder; default_results_dir() if absent
-  std::optional<int> threads;                //!< default: OpenMP's (OMP_NUM_THREADS or the cores)
-  std::vector<std::string> command_line;     //!< for the manifest
-  std::optional<bool> progress_on_terminal;  //!< default: whether stderr is a terminal
+  std::vector<std::filesystem::path> overlays;  //!< --overlay files (JSON merge patches), in order
+  std::vector<std::string> overrides;           //!< "--set /json/pointer=value" arguments (without --set)
+  std::optional<std::filesystem::path> out;     //!< results folder; default_results_dir() if absent
+  std::optional<int> threads;                   //!< default: OpenMP's (OMP_NUM_THREADS or the cores)
+  std::vector<std::string> command_line;        //!< for the manifest
+  std::optional<bool> progress_on_terminal;     //!< default: whether stderr is a terminal
   //! Builds the coupling stages. Empty: the standard coupling (coupling/stages.hpp), which makes
   //! none for a DEM-only case. A factory that makes no stage for a case with /fluid: refused.
   pipeline::StageFactory stages;

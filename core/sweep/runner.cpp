@@ -64,7 +64,9 @@ FolderState folder_state(const fs::path& dir) {
   return empty ? FolderState::empty : FolderState::stale;
 }
 
-Case planned_case(const PlannedRun& plan) { return load_case(plan.case_file, plan.overrides, &plugin_registry()); }
+Case planned_case(const PlannedRun& plan) {
+  return load_case(plan.case_file, plan.overrides, &plugin_registry(), plan.overlays);
+}
 
 std::vector<std::string> case_differences(const fs::path& dir, const nlohmann::json& planned,
                                           std::optional<double>* run_on_to) {
@@ -286,6 +288,7 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
       if (task.run_on_to) argv.insert(argv.end(), {"--set", "/time/end=" + nlohmann::json(*task.run_on_to).dump()});
     } else {
       argv.insert(argv.end(), {plan.case_file.string(), "--out", dir.string()});
+      for (const auto& o : plan.overlays) argv.insert(argv.end(), {"--overlay", o.string()});
       for (const auto& o : plan.overrides) argv.insert(argv.end(), {"--set", o});
     }
     argv.insert(argv.end(), {"--threads", std::to_string(threads)});

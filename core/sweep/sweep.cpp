@@ -49,6 +49,7 @@ std::string value_text(const ojson& v) { return v.is_string() ? v.get<std::strin
 
 struct CaseEntry {
   fs::path file;
+  std::vector<fs::path> overlays;
   std::vector<std::string> overrides;
   std::string where;
 };
@@ -61,7 +62,7 @@ class Reader {
   Sweep read(const ojson& doc) {
     Sweep s;
     s.file = file_;
-    keys(doc, "", {"name", "description", "set", "groups", "figures"});
+    keys(doc, "", {"name", "description", "overlays", "set", "groups", "figures"});
     s.name = file_.stem().string();
     if (doc.contains("name")) {
       if (auto n = name_value(doc.at("name"), "/name")) s.name = *n;
@@ -74,13 +75,15 @@ class Reader {
     }
     const std::vector<std::string> common =
         doc.contains("set") ? overrides(doc.at("set"), "/set") : std::vector<std::string>{};
+    const std::vector<fs::path> common_overlays =
+        doc.contains("overlays") ? overlays(doc.at("overlays"), "/overlays") : std::vector<fs::path>{};
     if (!doc.contains("groups")) {
       error("", "missing key 'groups' (a list of {\"cases\": {...}, \"sweep\": {...}} objects)");
     } else if (!doc.at("groups").is_array() || doc.at("groups").empty()) {
       error("/groups", "expected a non-empty array of groups, got " + type_name(doc.at("groups")));
     } else {
       for (std::size_t g = 0; g < doc.at("groups").size(); ++g)
-        group(doc.at("groups")[g], child("/groups", g), g, common, s);
+        group(doc.at("groups")[g], child("/groups", g), g, common, common_overlays, s);
     }
     if (doc.contains("figures")) figures(doc.at("figures"), s);
     errors_.throw_if_any();
@@ -154,9 +157,27 @@ class Reader {
     return out;
   }
 
+  // ["fast.json", ...] -> the overlay files (JSON merge patches, `fluidbed run --overlay`).
+  std::vector<fs::path> overlays(const ojson& v, const std::string& pointer) {
+    std::vector<fs::path> out;
+    if (!v.is_array()) {
+      error(pointer, "expected an array of overlay file names [\"fast.json\", ...], got " + type_name(v));
+      return out;
+    }
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (auto f = existing_file(v[i], child(pointer, i), "overlay file")) out.push_back(*f);
+    return out;
+  }
+
   std::optional<fs::path> case_file(const ojson& v, const std::string& pointer) {
+    return existing_file(v, pointer, "case file");
+  }
+
+  // A file name relative to the sweep file that must exist; `what` names it in messages.
+  std::optional<fs::path> existing_file(const ojson& v, const std::string& pointer, const std::string& what) {
     if (!v.is_string() || v.get<std::string>().empty()) {
-      error(pointer, "expected a case file name (string), got " + type_name(v));
+      error(pointer,
+            "expected a" + std::string(what[0] == 'o' ? "n " : " ") + what + " name (string), got " + type_name(v));
       return std::nullopt;
     }
     const fs::path given = v.get<std::string>();
@@ -169,18 +190,23 @@ class Reader {
       if (entry.path().extension() == ".json") candidates.push_back(entry.path().filename().string());
     std::sort(candidates.begin(), candidates.end());
     const std::string guess = closest_match(path.filename().string(), candidates);
-    error(pointer, "case file '" + given.string() + "' does not exist (looked for " + path.string() + ")" +
+    error(pointer, what + " '" + given.string() + "' does not exist (looked for " + path.string() + ")" +
                        (guess.empty() ? std::string() : "; did you mean '" + guess + "'?"));
     return std::nullopt;
   }
 
   void group(const ojson& g, const std::string& pointer, std::size_t index, const std::vector<std::string>& common,
-             Sweep& s) {
-    if (!keys(g, pointer, {"name", "description", "set", "cases", "sweep", "sets"})) return;
+             const std::vector<fs::path>& common_overlays, Sweep& s) {
+    if (!keys(g, pointer, {"name", "description", "overlays", "set", "cases", "sweep", "sets"})) return;
     if (g.contains("name")) name_value(g.at("name"), child(pointer, "name"));
     if (g.contains("description") && !g.at("description").is_string())
       error(child(pointer, "description"), "expected a string, got " + type_name(g.at("description")));
     std::vector<std::string> base = common;
+    std::vector<fs::path> base_overlays = common_overlays;
+    if (g.contains("overlays")) {
+      const auto more = overlays(g.at("overlays"), child(pointer, "overlays"));
+      base_overlays.insert(base_overlays.end(), more.begin(), more.end());
+    }
     if (g.contains("set")) {
       const auto more = overrides(g.at("set"), child(pointer, "set"));
       base.insert(base.end(), more.begin(), more.end());
@@ -201,11 +227,12 @@ class Reader {
         c.where = where(at);
         std::optional<fs::path> file;
         if (entry.is_object()) {
-          if (!keys(entry, at, {"file", "set"})) continue;
+          if (!keys(entry, at, {"file", "overlays", "set"})) continue;
           if (!entry.contains("file"))
             error(at, "missing key 'file' (the case file, relative to the sweep file)");
           else
             file = case_file(entry.at("file"), child(at, "file"));
+          if (entry.contains("overlays")) c.overlays = overlays(entry.at("overlays"), child(at, "overlays"));
           if (entry.contains("set")) c.overrides = overrides(entry.at("set"), child(at, "set"));
         } else if (entry.is_string()) {
           file = case_file(entry, at);
@@ -216,7 +243,7 @@ class Reader {
         c.file = *file;
         // One name, one case: a name used again in another group must mean the same thing.
         if (auto it = known_cases_.find(name); it != known_cases_.end()) {
-          if (it->second.file != c.file || it->second.overrides != c.overrides)
+          if (it->second.file != c.file || it->second.overlays != c.overlays || it->second.overrides != c.overrides)
             error(at, "case name '" + name + "' is already used for another case (" + it->second.where + ": " +
                           it->second.file.string() + "); give this one another name");
         } else {
@@ -257,6 +284,8 @@ class Reader {
         r.case_name = case_name;
         r.group = index;
         r.case_file = c.file;
+        r.overlays = base_overlays;
+        r.overlays.insert(r.overlays.end(), c.overlays.begin(), c.overlays.end());
         r.overrides = base;
         r.overrides.insert(r.overrides.end(), c.overrides.begin(), c.overrides.end());
         r.overrides.insert(r.overrides.end(), set.begin(), set.end());
@@ -311,9 +340,10 @@ class Reader {
   void add_run(PlannedRun r, Sweep& s) {
     for (const auto& other : s.runs) {
       if (other.name != r.name) continue;
-      if (other.case_file == r.case_file && other.overrides == r.overrides) return;  // the same run, listed twice
+      if (other.case_file == r.case_file && other.overlays == r.overlays && other.overrides == r.overrides)
+        return;  // the same run, listed twice
       errors_.add(r.where + ": run '" + r.name + "' is also made by " + other.where +
-                  " with other overrides; rename a case or a set");
+                  " with other overlays or overrides; rename a case or a set");
       return;
     }
     s.runs.push_back(std::move(r));

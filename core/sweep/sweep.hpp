@@ -4,6 +4,7 @@
 //
 //   {
 //     "name": "mema2020",                                  results folder runs/<name> by default
+//     "overlays": ["fast.json"],                           merge patches of every run (--overlay), relative to this file
 //     "set": {"/time/end": 20.0},                          overrides of every run
 //     "groups": [
 //       {"cases": {"ar1": "ar1.json", "ar4_mp": "ar4_mp.json"},          case files, relative to this file
@@ -14,8 +15,10 @@
 //     "figures": {"fig3": {"kind": "mixing_entropy", "cases": ["ar1", "ar4_mp"], "u_over_umf": [1.6, 2.9]}}
 //   }
 //
-// Overrides apply in this order, later ones winning: the sweep's "set", the group's "set", the
-// case's "set", then the swept values (or the named set). Every error is one line
+// Groups and case entries ({"file", "overlays", "set"}) may name "overlays" too. A run's case is
+// its case file and extends chain, then the overlays (the sweep's, the group's, the case's), then
+// the overrides, later ones winning: the sweep's "set", the group's "set", the case's "set", then
+// the swept values (or the named set). Every error is one line
 // "<file>: <JSON pointer>: <what>; <valid choices or hint>", all of them reported together.
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -24,14 +27,15 @@
 
 namespace fluidbed::sweep {
 
-//! One run of a sweep: `fluidbed run <case_file> --set <overrides>...` into runs/<name>.
+//! One run of a sweep: `fluidbed run <case_file> --overlay <overlays>... --set <overrides>...` into runs/<name>.
 struct PlannedRun {
-  std::string name;                    //!< unique in the sweep, folder-safe ([A-Za-z0-9._-])
-  std::string case_name;               //!< the case (model variant) it belongs to, e.g. "ar1"
-  std::size_t group = 0;               //!< index into "groups"
-  std::filesystem::path case_file;     //!< absolute, lexically normal
-  std::vector<std::string> overrides;  //!< "/json/pointer=<JSON value>", in the order they apply
-  std::string where;                   //!< "<sweep file>: /groups/0", for messages
+  std::string name;                             //!< unique in the sweep, folder-safe ([A-Za-z0-9._-])
+  std::string case_name;                        //!< the case (model variant) it belongs to, e.g. "ar1"
+  std::size_t group = 0;                        //!< index into "groups"
+  std::filesystem::path case_file;              //!< absolute, lexically normal
+  std::vector<std::filesystem::path> overlays;  //!< merge patches (--overlay), absolute, in the order they apply
+  std::vector<std::string> overrides;           //!< "/json/pointer=<JSON value>", in the order they apply
+  std::string where;                            //!< "<sweep file>: /groups/0", for messages
 };
 
 //! A loaded and validated sweep file.

@@ -177,6 +177,55 @@ TEST_CASE("an extends chain merges base first, null removes, values are located 
   CHECK(c.where("/contact/friction") == top + ": /contact/friction");
 }
 
+TEST_CASE("overlays: merge patches after the extends chain and before --set, located in their own file") {
+  TempDir dir("overlay");
+  dir.write("base.json", minimal_case().dump(2));
+  const std::string top = dir.write("top.json", R"({"extends": "base.json", "seed": 7, "time": {"end": 2.0}})");
+  const std::string fast =
+      dir.write("knobs/fast.json", R"({"time": {"end": 3.0, "dem_step": 2e-5}, "contact": {"normal_stiffness": 500},
+                                      "particles": {"initial": {"file": "beds/b.h5"}}})");
+  const std::string soft = dir.write("soft.json", R"({"contact": {"normal_stiffness": 250}, "seed": null})");
+  const Case c = load_case(top, {"/time/end=4.0"}, nullptr, {fast, soft});
+  CHECK(c.number("/time/end") == 4.0);                  // --set wins over the overlays
+  CHECK(c.number("/time/dem_step") == 2e-5);            // the overlay over the chain
+  CHECK(c.number("/contact/normal_stiffness") == 250);  // the later overlay wins
+  CHECK(c.integer("/seed") == 1);                       // null removed the chain's 7: the default
+  CHECK(c.source_of("/time/dem_step") == fast);
+  CHECK(c.source_of("/contact/normal_stiffness") == soft);
+  CHECK(c.path_of("/particles/initial/file") == dir.path / "knobs" / "beds" / "b.h5");  // relative to the overlay
+  CHECK(c.sources().back() == fs::path(soft));
+
+  // Errors: one line naming the overlay, or the key in it.
+  auto overlay_errors = [&](const std::string& overlay) {
+    try {
+      load_case(top, {}, nullptr, {overlay});
+    } catch (const InputError& e) {
+      return e.lines();
+    }
+    return std::vector<std::string>{};
+  };
+  const std::string missing = (dir.path / "nope.json").string();
+  CHECK(overlay_errors(missing) ==
+        std::vector<std::string>{"--overlay " + missing + ": cannot open the overlay file: no such file"});
+  const std::string array = dir.write("array.json", "[1, 2]");
+  CHECK(overlay_errors(array) == std::vector<std::string>{"--overlay " + array +
+                                                          ": expected a JSON object (a merge patch on the case), got "
+                                                          "an array of 2"});
+  const std::string ext = dir.write("ext.json", R"({"extends": "base.json"})");
+  CHECK(overlay_errors(ext) == std::vector<std::string>{"--overlay " + ext +
+                                                        ": /extends: an overlay is a merge patch on the case and "
+                                                        "extends nothing; remove the key"});
+  const std::string syntax = dir.write("syntax.json", "{\"time\": {\"end\": }}");
+  const auto s = overlay_errors(syntax);
+  REQUIRE(s.size() == 1);
+  CHECK_THAT(s[0], Catch::StartsWith(syntax + ": line 1, column 18: syntax error"));
+  const std::string bad = dir.write("bad.json", R"({"contact": {"normal_stiffnes": 500}})");
+  const auto b = overlay_errors(bad);
+  REQUIRE(b.size() == 1);
+  CHECK_THAT(b[0], Catch::StartsWith(bad + ": /contact/normal_stiffnes: unknown key 'normal_stiffnes' (did you mean "
+                                           "'normal_stiffness'?); valid: normal_stiffness, "));
+}
+
 TEST_CASE("defaults are filled from the schema, including defaults that are other keys") {
   TempDir dir("defaults");
   const std::string f = dir.write("a.json", minimal_case().dump());

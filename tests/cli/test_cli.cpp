@@ -276,7 +276,7 @@ TEST_CASE("check: silent on success, every error on stderr, the merged case on r
             ": line 2, column 21: syntax error while parsing object key - unexpected '}'; expected string literal");
   CHECK(bad_input({"check", "/no/such/case.json"}) == "error: /no/such/case.json: cannot open case file: no such file");
   CHECK(bad_input({"check"}) ==
-        "error: fluidbed check: expected the case file; usage: fluidbed check CASE.json [--set "
+        "error: fluidbed check: expected the case file; usage: fluidbed check CASE.json [--overlay FILE ...] [--set "
         "/json/pointer=value ...] [--print-merged] | fluidbed check --print-reference | --print-schema | "
         "--print-json-schema");
   CHECK(bad_input({"check", ok, "--set", "/time/end=soon"}) ==

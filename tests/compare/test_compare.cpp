@@ -218,7 +218,7 @@ TEST_CASE("sweep file: every error at once, with file, pointer and did-you-mean"
   CHECK_THAT(all, Catch::Contains(f + "/groups/1/cases/a/st: unknown key 'st' (did you mean 'set'?)"));
   CHECK_THAT(all, Catch::Contains(f + "/groups/2/cases: expected a non-empty object"));
   CHECK_THAT(all, Catch::Contains(f + "/groups/2/sweep: '/seed': expected a non-empty array of values, got a number"));
-  CHECK_THAT(all, Catch::Contains("run 'd_x' is also made by " + f + "/groups/3 with other overrides"));
+  CHECK_THAT(all, Catch::Contains("run 'd_x' is also made by " + f + "/groups/3 with other overlays or overrides"));
   CHECK_THAT(all, Catch::Contains(f + "/figures/f/kind: 't59' is not a figure kind (did you mean 't95'?)"));
   CHECK_THAT(all, Catch::Contains(f + "/figures/g/cases/0: unknown case 'dd' (did you mean 'd'?)"));
   CHECK_THAT(all, Catch::Contains(f + "/figures/g/y_slice: expected [y_min, y_max]"));
@@ -792,4 +792,39 @@ TEST_CASE("compare --backend slurm: bad options are one line each, exit 2") {
     CHECK(lines_of(r.err).size() == 1);
   }
   CHECK(!fs::exists(dir / "runs" / "s" / "slurm"));
+}
+
+TEST_CASE("compare: overlays of the sweep, the group and the case apply in order, before the sets") {
+  const fs::path dir = folder("overlays");
+  write_tiny_case(dir);
+  fs::create_directories(dir / "knobs");
+  write(dir / "knobs" / "a.json", R"({"contact": {"restitution": 0.6, "friction": 0.3}, "time": {"end": 0.01}})");
+  write(dir / "knobs" / "b.json", R"({"contact": {"restitution": 0.7}})");
+  write(dir / "c.json", R"({"contact": {"friction": 0.2}})");
+  write(dir / "sweep.json", R"({"name": "o", "overlays": ["knobs/a.json"],
+    "groups": [{"overlays": ["knobs/b.json"], "cases": {"tiny": {"file": "tiny.json", "overlays": ["c.json"],
+                "set": {"/contact/restitution": 0.8}}}}]})");
+  const Result r = run_fluidbed({"compare", "sweep.json", "--threads", "1", "--no-plots"}, dir);
+  INFO(r.err);
+  REQUIRE(r.rc == 0);
+  const fs::path run = dir / "runs" / "o" / "runs" / "tiny";
+  const json c = read_json(run / "case.json");
+  CHECK(c["contact"]["restitution"] == 0.8);  // the case's set over every overlay
+  CHECK(c["contact"]["friction"] == 0.2);     // the case's overlay over the sweep's
+  CHECK(c["time"]["end"] == 0.01);
+  const json m = read_json(run / "manifest.json");
+  REQUIRE(m["overlays"].size() == 3);
+  CHECK(m["overlays"][0]["file"] == fs::canonical(dir / "knobs" / "a.json").string());
+  CHECK(m["overlays"][2]["sha256"].get<std::string>().size() == 64);
+  CHECK_THAT(m["command_line"].dump(), Catch::Contains("--overlay"));
+
+  // A missing overlay is a sweep error naming its pointer; `run --resume` takes none.
+  write(dir / "bad.json", R"({"groups": [{"cases": {"tiny": "tiny.json"}, "overlays": ["knobs/c.json"]}]})");
+  const Result bad = run_fluidbed({"compare", "bad.json", "--dry-run"}, dir);
+  CHECK(bad.rc == 2);
+  CHECK_THAT(bad.err, Catch::Contains("bad.json: /groups/0/overlays/0: overlay file 'knobs/c.json' does not exist"));
+  CHECK_THAT(bad.err, Catch::Contains("did you mean 'a.json'?"));
+  const Result resume = run_fluidbed({"run", "--resume", run.string(), "--overlay", "c.json"}, dir);
+  CHECK(resume.rc == 2);
+  CHECK_THAT(resume.err, Catch::Contains("fluidbed run --resume: takes only the results folder"));
 }

@@ -1,4 +1,4 @@
-// `fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N]`
+// `fluidbed run CASE.json [--out DIR] [--overlay FILE ...] [--set /json/pointer=value ...] [--threads N]`
 // `fluidbed run --resume DIR [--threads N] [--set /time/end=T]`               (docs/design.md §4)
 // Exit status 0 finished, 1 failed while running, 2 bad input, 3 stopped by a signal (resumable).
 #include <cmath>
@@ -15,12 +15,13 @@ int cmd_run(const Tokens& tokens) {
   const ArgSpec spec{
       "run",
       {{"--out", "DIR", "the results folder (default runs/<case file name without .json>)"},
+       {"--overlay", "FILE", "a JSON merge patch on the case, after its extends chain, before --set (repeatable)"},
        {"--set", "/json/pointer=value", "override one case key (repeatable); with --resume only /time/end=T"},
        {"--threads", "N", "OpenMP threads (default OMP_NUM_THREADS, else the cores; --resume: the run's own)"},
        {"--resume", "DIR", "continue the run in DIR from its last checkpoint (bit-identical on the same threads)"}},
       0,
       1,
-      "fluidbed run CASE.json [--out DIR] [--set /json/pointer=value ...] [--threads N] | "
+      "fluidbed run CASE.json [--out DIR] [--overlay FILE ...] [--set /json/pointer=value ...] [--threads N] | "
       "fluidbed run --resume DIR [--threads N] [--set /time/end=T]",
       "Runs a case into a results folder (docs/outputs.md), or continues one. SIGTERM, SIGINT and SIGUSR1\n"
       "write a checkpoint and stop the run (exit 3); --resume continues it.",
@@ -38,7 +39,7 @@ int cmd_run(const Tokens& tokens) {
   command_line.insert(command_line.end(), tokens.begin(), tokens.end());
 
   if (args.has("--resume")) {
-    if (!args.positional().empty() || args.has("--out"))
+    if (!args.positional().empty() || args.has("--out") || args.has("--overlay"))
       throw InputError(
           "fluidbed run --resume: takes only the results folder (and --threads, --set /time/end=T); the "
           "case, overrides and folder are those of the run; usage: " +
@@ -63,6 +64,7 @@ int cmd_run(const Tokens& tokens) {
   if (args.positional().size() != 1) throw InputError("fluidbed run: expected a case file; usage: " + spec.usage);
   run::RunOptions options;
   options.case_file = args.positional()[0];
+  for (const auto& f : args.values("--overlay")) options.overlays.emplace_back(f);
   options.overrides = args.values("--set");
   if (auto out = args.value("--out")) options.out = *out;
   options.threads = threads;
