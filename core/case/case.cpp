@@ -127,22 +127,35 @@ json parse_json_text(const std::string& text, const std::string& name) {
     }
     return true;
   };
+  // "line L, column C" of a 0-based byte offset.
+  const auto position = [&](std::size_t pos) {
+    pos = std::min(pos, text.size());
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+    const std::size_t last_newline = pos == 0 ? std::string::npos : text.rfind('\n', pos - 1);
+    const std::size_t column = last_newline == std::string::npos ? pos + 1 : pos - last_newline;
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+  };
   json doc;
   try {
     doc = json::parse(text, callback, /*allow_exceptions=*/true, /*ignore_comments=*/false);
   } catch (const json::parse_error& e) {
     // e.byte is 1-based and points at the character that failed (one past the end for a truncated file).
-    const std::size_t pos = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    const std::size_t line =
-        1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-    const std::size_t last_newline = pos == 0 ? std::string::npos : text.rfind('\n', pos - 1);
-    const std::size_t column = last_newline == std::string::npos ? pos + 1 : pos - last_newline;
     // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: <what>"; keep <what>.
     std::string what = e.what();
     if (const auto at = what.find("parse error"); at != std::string::npos) {
       if (const auto colon = what.find(": ", at); colon != std::string::npos) what = what.substr(colon + 2);
     }
-    throw InputError(name + ": line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + what);
+    throw InputError(name + ": " + position(e.byte > 0 ? e.byte - 1 : 0) + ": " + what);
+  } catch (const json::out_of_range& e) {
+    // A number beyond a double ("1e999"): nlohmann names the literal but not where it is.
+    std::string literal, what = e.what();
+    if (const auto q = what.find('\''); q != std::string::npos)
+      literal = what.substr(q + 1, what.find('\'', q + 1) - q - 1);
+    const std::size_t at = literal.empty() ? std::string::npos : text.find(literal);
+    throw InputError(name + ": " + (at == std::string::npos ? std::string("somewhere") : position(at)) +
+                     ": the number " + (literal.empty() ? std::string("") : literal + " ") +
+                     "is beyond the range of a double (about 1.8e308); infinite values are not allowed");
   }
   if (!duplicates.empty()) throw InputError(duplicates);
   return doc;

@@ -82,6 +82,13 @@ TEST_CASE("malformed JSON names the file, line and column") {
              Catch::StartsWith(h + ": line 2, column 13: syntax error while parsing value - unexpected ','"));
 }
 
+TEST_CASE("a number beyond a double is an error with its line and column, not an internal one") {
+  TempDir dir("overflow");
+  const std::string f = dir.write("inf.json", "{\n  \"time\": {\"end\": 1e999}\n}");
+  CHECK(errors_of(f) == std::vector<std::string>{f + ": line 2, column 19: the number 1e999 is beyond the range of a "
+                                                     "double (about 1.8e308); infinite values are not allowed"});
+}
+
 TEST_CASE("the computed line and column agree with the parser's own position") {
   // parse_json_text computes line and column from the byte offset; nlohmann's message says them too.
   for (const std::string text : {"{\"a\":\n\n   x}", "[1,\n2,\n3", "\n\n\n  {\"k\": tru }", "{} extra"}) {
