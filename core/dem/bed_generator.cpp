@@ -11,6 +11,7 @@
 #include <random>
 
 #include "common/errors.hpp"
+#include "common/text.hpp"
 #include "dem/engine.hpp"
 #include "dem/segments.hpp"
 
@@ -33,6 +34,10 @@ BedSpec BedSpec::from_case(const Case& c) {
   s.max_speed = c.number(g + "/max_speed");
   s.max_kinetic_energy = c.number(g + "/max_kinetic_energy");
   s.max_time = c.number(g + "/max_time");
+  // The settling counts steps in int64 from doubles: beyond 2^53 steps neither is exact.
+  if (s.max_time / c.number("/time/dem_step") > 9007199254740992.0)
+    throw InputError(c.where(g + "/max_time") + ": " + printf_g(s.max_time) + " s is more than 2^53 steps of " +
+                     "/time/dem_step; give a shorter limit");
   s.colour_by_height = c.string(g + "/colour_by") == "height";
   s.seed = static_cast<std::uint64_t>(c.integer("/seed"));
   return s;

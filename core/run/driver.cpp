@@ -54,6 +54,12 @@ std::int64_t steps_of(const Case& c, const std::string& pointer, double dt, std:
   const double v = c.number(pointer);
   const double k = std::round(v / dt);
   const char* of = unit == 1 ? "/time/dem_step" : "/time/cfd_step";
+  // Steps are counted in int64 and compared with doubles: beyond 2^53 neither is exact.
+  if (k > 9007199254740992.0) {
+    errors.add(c.where(pointer) + ": " + printf_g(v) + " s is " + printf_g(k) + " steps of " + printf_g(dt) +
+               " s, more than a run can count (2^53 = 9.0e15); give a shorter time");
+    return unit;
+  }
   if (!(k >= 1.0) || std::fabs(k * dt - v) > 1e-9 * v || static_cast<std::int64_t>(k) % unit != 0) {
     errors.add(c.where(pointer) + ": " + printf_g(v) + " s is not a positive whole multiple of " + of + " (" +
                printf_g(dt * static_cast<double>(unit)) + " s)");
