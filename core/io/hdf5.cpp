@@ -115,9 +115,12 @@ void write_numeric_attribute(Object& obj, const std::string& name, const T* data
                              hid_t mem_type, hid_t stored_type) {
   if (H5Aexists(obj.id(), name.c_str()) > 0 && H5Adelete(obj.id(), name.c_str()) < 0)
     fail_write(obj.where(), "cannot replace attribute '" + name + "'");
-  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
+  // An empty list is an attribute with a null dataspace: nothing to write, and it reads back empty.
+  const bool empty = !scalar && n == 0;
+  Handle space(scalar ? H5Screate(H5S_SCALAR) : (empty ? H5Screate(H5S_NULL) : H5Screate_simple(1, &n, nullptr)),
+               H5Sclose);
   Handle attr(H5Acreate2(obj.id(), name.c_str(), stored_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!attr.valid() || H5Awrite(attr.get(), mem_type, data) < 0)
+  if (!attr.valid() || (!empty && H5Awrite(attr.get(), mem_type, data) < 0))
     fail_write(obj.where(), "cannot write attribute '" + name + "'");
 }
 

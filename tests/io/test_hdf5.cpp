@@ -23,6 +23,8 @@ TEST_CASE("hdf5: attributes round trip") {
     f.set_attribute("n", std::int64_t{-42});
     f.set_attribute("v", std::vector<double>{1.0, -2.5, 1e-300});
     f.set_attribute("iv", std::vector<std::int64_t>{3, 4});
+    f.set_attribute("empty_iv", std::vector<std::int64_t>{});  // e.g. the counts of a case without models
+    f.set_attribute("empty_v", std::vector<double>{});
     f.set_attribute("x", 3.25);  // replaces
     h5::Group g = f.create_group("a/b");
     g.set_attribute("units_note", std::string("m"));
@@ -34,7 +36,10 @@ TEST_CASE("hdf5: attributes round trip") {
   CHECK(f.int_attribute("n") == -42);
   CHECK(f.doubles_attribute("v") == std::vector<double>{1.0, -2.5, 1e-300});
   CHECK(f.ints_attribute("iv") == std::vector<std::int64_t>{3, 4});
-  CHECK(f.attribute_names() == std::vector<std::string>{"iv", "n", "text", "v", "x"});
+  CHECK(f.ints_attribute("empty_iv").empty());
+  CHECK(f.doubles_attribute("empty_v").empty());
+  CHECK_THROWS_AS(f.int_attribute("empty_iv"), InputError);  // no number, not one
+  CHECK(f.attribute_names() == std::vector<std::string>{"empty_iv", "empty_v", "iv", "n", "text", "v", "x"});
   CHECK(f.has_group("a/b"));
   CHECK(f.open_group("a").open_group("b").string_attribute("units_note") == "m");
   CHECK_THROWS_AS(f.string_attribute("missing"), InputError);
