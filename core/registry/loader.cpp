@@ -1,5 +1,8 @@
 // The plugin loader: discovery, dlopen, the ABI handshake, descriptor checks, buffered registration.
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <spdlog/spdlog.h>
@@ -8,7 +11,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <system_error>
@@ -291,6 +297,62 @@ std::vector<std::string> ModelRegistry::load_all(const std::vector<fs::path>& se
   return failures;
 }
 
+namespace {
+
+// A damaged library can crash the dynamic loader itself (SIGBUS on a truncated file, an ld.so
+// assertion on corrupted relocations), which no error return reports: each library is loaded in
+// a child process first, and one that kills the child is refused with what the loader said. A
+// child that does not finish within 10 s (a loader lock held at the fork) is killed and the
+// library loaded directly, as before the probe.
+std::optional<std::string> loader_crash(const fs::path& lib) {
+  int err_pipe[2];
+  if (pipe(err_pipe) != 0) return std::nullopt;
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(err_pipe[0]);
+    close(err_pipe[1]);
+    return std::nullopt;
+  }
+  if (pid == 0) {
+    close(err_pipe[0]);
+    dup2(err_pipe[1], 2);
+    void* handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    _exit(handle ? 0 : 1);
+  }
+  close(err_pipe[1]);
+  fcntl(err_pipe[0], F_SETFL, O_NONBLOCK);
+  std::string said;
+  int status = 0;
+  bool done = false;
+  for (int i = 0; i < 1000 && !done; ++i) {  // 10 s in 10 ms steps
+    char buf[512];
+    for (ssize_t n; (n = read(err_pipe[0], buf, sizeof buf)) > 0;) said.append(buf, static_cast<std::size_t>(n));
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    done = r == pid || (r < 0 && errno != EINTR);
+    if (!done) usleep(10000);
+  }
+  if (!done) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    close(err_pipe[0]);
+    return std::nullopt;
+  }
+  char buf[512];
+  for (ssize_t n; (n = read(err_pipe[0], buf, sizeof buf)) > 0;) said.append(buf, static_cast<std::size_t>(n));
+  close(err_pipe[0]);
+  const std::string first = said.substr(0, said.find('\n'));
+  if (WIFSIGNALED(status))
+    return "the dynamic loader crashed on it (" + std::string(strsignal(WTERMSIG(status))) +
+           "): the file is damaged or truncated" + (first.empty() ? "" : " (" + first + ")");
+  if (WIFEXITED(status) && WEXITSTATUS(status) > 1)
+    return "the dynamic loader gave up on it" + (first.empty() ? std::string() : ": " + first) +
+           "; the file is damaged";
+  return std::nullopt;
+}
+
+}  // namespace
+
 void ModelRegistry::load_library(const fs::path& file) {
   const std::string where = file.string();
   std::error_code ec;
@@ -303,6 +365,7 @@ void ModelRegistry::load_library(const fs::path& file) {
   static std::mutex load_mutex;
   std::lock_guard lock(load_mutex);
 
+  if (const auto crash = loader_crash(canonical)) throw InputError(where + ": cannot load plugin: " + *crash);
   dlerror();
   void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
