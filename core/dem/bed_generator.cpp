@@ -383,6 +383,9 @@ BedReport generate_bed(const Parameters& params, const BedSpec& spec, ParticleSt
 
   Parameters p = params;
   p.frozen = false;
+  // Beds settle in the open column, as before the lid existed: /domain/top is not part of the bed
+  // specification, so one bed serves both tops (a run with the lid refuses a bed that reaches it).
+  p.closed_top = false;
   if (spec.settle_friction >= 0.0) p.contact.friction = p.contact.wall_friction = spec.settle_friction;
   if (spec.settle_rolling_friction >= 0.0)
     p.contact.rolling_friction = p.contact.wall_rolling_friction = spec.settle_rolling_friction;

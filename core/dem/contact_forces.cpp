@@ -1,5 +1,6 @@
 #include "dem/contact_forces.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "dem/contact_kernels.hpp"
@@ -179,10 +180,16 @@ FLUIDBED_HOT void scatter_batch(const BatchRefs& b, int n, const PairRefs& l, Ve
 }
 
 //! Step 4: the wall contacts of rows [first_row, last_row) (few contacts: scalar).
+//! The lid's counts of one thread range.
+struct LidTally {
+  std::int64_t contacts = 0, starts = 0;
+  double force = 0.0;  //!< upward, on the lid [N]
+};
+
 template <bool Rod, RollingModel Rolling, bool Update>
 FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row, std::int32_t last_row,
                                         const ParticleRefs& p, Vec3* F, Vec3* T, std::int64_t& wall_contacts,
-                                        std::int64_t& large) {
+                                        std::int64_t& large, LidTally& lid) {
   const double R = e.scene.radius, a = e.scene.half_segment, dt = e.params.dt;
   const bool limit = e.params.contact.limit_normal_force;
   const ContactLaw& wl = e.laws.wall;
@@ -208,6 +215,7 @@ FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row,
         forget<Rolling>(wtouching[k], wshear[k], wroll + k);
         continue;
       }
+      const bool began = !wtouching[k];
       wtouching[k] = 1;
       ++wall_contacts;
       large += delta > R;
@@ -219,6 +227,11 @@ FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row,
                                         Rolling == RollingModel::epsd2 ? wroll[k] : no_roll, f, m);
       F[i] += f;
       T[i] += cross(arm, f) + m;
+      if ((code >> 1) == kLid) {
+        ++lid.contacts;
+        lid.starts += began;
+        lid.force -= f.z;  // the particle pushes the lid with -f
+      }
     }
   }
 }
@@ -227,7 +240,8 @@ FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row,
 //! of as many whole rows as fit, one vectorised pass over the contact law, scatter in list order
 //! (deterministic), then the walls of these rows.
 template <bool Rod, RollingModel Rolling, bool Update>
-void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_t& wall_contacts, std::int64_t& large) {
+void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_t& wall_contacts, std::int64_t& large,
+                     LidTally& lid) {
   ParticleStore& s = e.store;
   const ParticleRefs p{s.position.data(), s.velocity.data(), s.omega.data(), Rod ? s.axis.data() : nullptr};
   Vec3* F = s.force.data();
@@ -349,7 +363,7 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
     scatter_batch<Rolling, Update>(b, n, l, F, T, end, deferred);
     contacts += n;
     // 4. walls of these rows
-    wall_contacts_of_rows<Rod, Rolling, Update>(e, first_row, row, p, F, T, wall_contacts, large);
+    wall_contacts_of_rows<Rod, Rolling, Update>(e, first_row, row, p, F, T, wall_contacts, large, lid);
   }
 }
 
@@ -370,8 +384,9 @@ void apply_deferred(Engine::Impl& e) {
   }
 }
 
-//! The contact counts of the ranges into the statistics.
-void count_contacts(Engine::Impl& e) {
+//! The contact counts of the ranges into the statistics; `update`: a step (not the initial
+//! evaluation), which adds to the lid's totals.
+void count_contacts(Engine::Impl& e, bool update) {
   std::int64_t contacts = 0, wall_contacts = 0;
   for (int c = 0; c < e.threads.used; ++c) {
     contacts += e.forces.contacts[c];
@@ -381,6 +396,20 @@ void count_contacts(Engine::Impl& e) {
   e.stats.pair_contacts = contacts;
   e.stats.wall_contacts = wall_contacts;
   e.stats.contacts_per_particle = e.size() ? 2.0 * static_cast<double>(contacts) / static_cast<double>(e.size()) : 0.0;
+  if (!e.params.closed_top) return;
+  std::int64_t lid_contacts = 0, lid_starts = 0;
+  double lid_force = 0.0;
+  for (int c = 0; c < e.threads.used; ++c) {  // range order: deterministic for a thread count
+    lid_contacts += e.forces.lid_contacts[c];
+    lid_starts += e.forces.lid_starts[c];
+    lid_force += e.forces.lid_force[c];
+  }
+  e.stats.lid_contacts = lid_contacts;
+  e.stats.lid_force = lid_force;
+  if (!update) return;
+  e.stats.lid_contact_starts += lid_starts;
+  e.stats.lid_impulse += lid_force * e.params.dt;
+  e.stats.lid_peak_force = std::max(e.stats.lid_peak_force, lid_force);
 }
 
 }  // namespace
@@ -392,13 +421,17 @@ void compute_forces(Engine::Impl& e) {
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int c = 0; c < threads; ++c) {
     std::int64_t contacts = 0, wall_contacts = 0, large = 0;
-    forces_of_range<Rod, Rolling, Update>(e, c, contacts, wall_contacts, large);
+    LidTally lid;
+    forces_of_range<Rod, Rolling, Update>(e, c, contacts, wall_contacts, large, lid);
     e.forces.contacts[c] = contacts;
     e.forces.wall_contacts[c] = wall_contacts;
     e.forces.large[c] = large;
+    e.forces.lid_contacts[c] = lid.contacts;
+    e.forces.lid_starts[c] = lid.starts;
+    e.forces.lid_force[c] = lid.force;
   }
   if (threads > 1) apply_deferred(e);
-  count_contacts(e);
+  count_contacts(e, Update);
   e.stats.time.forces += seconds_since(t0);
 }
 

@@ -67,12 +67,17 @@ struct ForceBuffers {
   std::vector<ContactBatch> batches;
   std::vector<std::vector<Deferred>> deferred;
   std::vector<std::int64_t> contacts, wall_contacts, large;
+  std::vector<std::int64_t> lid_contacts, lid_starts;  //!< touching lid contacts, those that began this step
+  std::vector<double> lid_force;                       //!< upward force on the lid [N]
   void resize(int threads) {
     deferred.resize(threads);
     batches.resize(threads);
     contacts.assign(threads, 0);
     wall_contacts.assign(threads, 0);
     large.assign(threads, 0);
+    lid_contacts.assign(threads, 0);
+    lid_starts.assign(threads, 0);
+    lid_force.assign(threads, 0.0);
   }
 };
 

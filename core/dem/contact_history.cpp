@@ -69,6 +69,7 @@ ContactState export_contact_state(const Engine::Impl& e) {
     st.torque.push_back(s.torque[k]);
   }
   if (e.params.frozen) return st;
+  if (e.params.closed_top) st.lid = {true, e.stats.lid_contact_starts, e.stats.lid_impulse, e.stats.lid_peak_force};
   const bool has_roll = e.params.contact.rolling_model == RollingModel::epsd2;
   const HalfList& l = e.list.lists;
   const ContactHistory& h = e.history;
@@ -121,6 +122,10 @@ void import_contact_state(Engine::Impl& e, const ContactState& st) {
   }
   e.step = st.step;
   if (e.params.frozen) return;
+  // the lid's totals continue (a state without them, such as a settled bed's, starts them at 0)
+  e.stats.lid_contact_starts = st.lid.contact_starts;
+  e.stats.lid_impulse = st.lid.impulse;
+  e.stats.lid_peak_force = st.lid.peak_force;
   // nothing to carry over: the rebuild lists the checkpointed state, the histories come from st
   std::fill(e.history.touching.begin(), e.history.touching.end(), 0);
   std::fill(e.history.wall_touching.begin(), e.history.wall_touching.end(), 0);

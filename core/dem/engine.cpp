@@ -58,6 +58,8 @@ void set_geometry(const Parameters& params, detail::Scene& scene, detail::Grid& 
   scene.planes[2] = {{0, 1, 0}, 0.0};
   scene.planes[3] = {{0, -1, 0}, -L.y};
   scene.planes[4] = {{0, 0, 1}, 0.0};
+  scene.walls = params.closed_top ? 6 : 5;
+  if (params.closed_top) scene.planes[detail::kLid] = {{0, 0, -1}, -L.z};
   const double skin = params.contact.skin;
   scene.pair_cutoff = 2.0 * scene.radius + skin;
   scene.centre_cutoff = scene.pair_cutoff + 2.0 * scene.half_segment;
@@ -175,13 +177,14 @@ std::string Engine::describe() const {
   std::snprintf(
       text, sizeof text,
       "dem: %zu x %s; dt %g s (shortest contact %s: %.1f steps); integration: velocity Verlet, %s; neighbours: "
-      "linked cells %dx%dx%d of %.3g mm, skin %g mm, half list, cell sort at rebuild; contacts: %s + 5 walls, "
+      "linked cells %dx%dx%d of %.3g mm, skin %g mm, half list, cell sort at rebuild; contacts: %s + 5 walls%s, "
       "k_n %g N/m, k_t/k_n %.4g, e %g (wall %g), gamma_t/gamma_n %g, mu %g (wall %g)%s; rolling: %s; "
       "hydrodynamics: %s; threads %s",
       e.size(), e.store.shape.describe().c_str(), e.params.dt, shortest->kind.c_str(), shortest->steps,
       e.scene.rod ? "rods as axisymmetric tops (angular momentum + axis)" : "scalar rotation", e.list.grid.n[0],
       e.list.grid.n[1], e.list.grid.n[2], e.list.grid.width[0] * 1e3, c.skin * 1e3,
-      e.scene.rod ? "rod-rod (segment closest points), caps on walls" : "sphere-sphere", c.normal_stiffness,
+      e.scene.rod ? "rod-rod (segment closest points), caps on walls" : "sphere-sphere",
+      e.params.closed_top ? " + the lid at z = Lz (closed top)" : " (open top)", c.normal_stiffness,
       c.tangential_stiffness_ratio, c.restitution, c.wall_restitution, c.tangential_damping_ratio, c.friction,
       c.wall_friction, c.limit_normal_force ? ", F_n >= 0" : "",
       c.rolling_model == RollingModel::none ? "none"

@@ -1,6 +1,7 @@
 #pragma once
 // The DEM engine: spheres or spherocylinders in the column [0,Lx]x[0,Ly]x[0,Lz] with four side
-// walls and the bottom plate (z = 0); the top is open and particles above it are counted.
+// walls, the bottom plate (z = 0) and, with a closed top (Parameters::closed_top, the default), the
+// lid z = Lz; with an open top particles above it are counted.
 //
 // Per step (velocity Verlet, as LIGGGHTS fix nve/sphere; docs/numerics.md §4.6):
 //   1. half kick v += dt/2 a, drift x += dt v (rods: L += dt/2 T, axis turned about L/I_t),
@@ -41,6 +42,13 @@ struct Statistics {
   std::int64_t neighbour_pairs = 0;    //!< entries of the half list
   std::int64_t particles_outside = 0;  //!< centres outside the column after the last step
   std::int64_t large_overlaps = 0;     //!< contact evaluations with overlap > R so far (bad insertion)
+  // The lid (closed top only; rods: per cap). Counts of the last evaluation, and totals since t = 0
+  // that export_state / import_state carry, so a resumed run continues them.
+  std::int64_t lid_contacts = 0;        //!< touching lid contacts at the last evaluation
+  double lid_force = 0;                 //!< upward force of the particles on the lid at the last evaluation [N]
+  std::int64_t lid_contact_starts = 0;  //!< lid contacts that began, since t = 0
+  double lid_impulse = 0;               //!< sum of lid_force dt over the steps since t = 0 [N s]
+  double lid_peak_force = 0;            //!< the largest lid_force of a step since t = 0 [N]
   StageTimes time;
 };
 
@@ -54,7 +62,7 @@ struct ContactState {
   };
   struct Wall {
     std::int64_t id = 0;
-    std::int32_t wall = 0;  //!< 0: x = 0, 1: x = Lx, 2: y = 0, 3: y = Ly, 4: z = 0
+    std::int32_t wall = 0;  //!< 0: x = 0, 1: x = Lx, 2: y = 0, 3: y = Ly, 4: z = 0, 5: the lid z = Lz
     std::int32_t cap = 0;   //!< rods: 0 the cap at -a u, 1 the cap at +a u; spheres 0
     Vec3 shear, roll;
   };
@@ -63,6 +71,13 @@ struct ContactState {
   std::vector<Wall> walls;          //!< sorted by (id, wall, cap)
   std::vector<std::int64_t> ids;    //!< ascending
   std::vector<Vec3> force, torque;  //!< of the particle ids[k], at the last evaluation
+  //! The lid's totals since t = 0 (Statistics::lid_*); present only with a closed top, so that a
+  //! checkpoint of an open column holds what it held before the lid existed.
+  struct Lid {
+    bool present = false;
+    std::int64_t contact_starts = 0;
+    double impulse = 0.0, peak_force = 0.0;
+  } lid;
 };
 
 class Engine {

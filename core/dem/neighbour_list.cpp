@@ -134,7 +134,7 @@ void build_wall_list(Engine::Impl& e) {
   l.wall_start.assign(N + 1, 0);
   l.wall_code.clear();
   for (std::size_t i = 0; i < N; ++i) {
-    for (int w = 0; w < kWalls; ++w) {
+    for (int w = 0; w < e.scene.walls; ++w) {
       const Plane& p = e.scene.planes[w];
       if (!e.scene.rod) {
         if (dot(p.normal, x[i]) - p.offset < wall_cutoff) l.wall_code.push_back(static_cast<std::uint8_t>(2 * w));

@@ -18,8 +18,9 @@ struct Plane {
   Vec3 normal;
   double offset;
 };
-//! x = 0, x = Lx, y = 0, y = Ly, z = 0 (the top is open).
-constexpr int kWalls = 5;
+//! x = 0, x = Lx, y = 0, y = Ly, z = 0, and with a closed top the lid z = Lz (wall index kLid).
+constexpr int kMaxWalls = 6;
+constexpr int kLid = 5;
 
 //! Linked cells over the column; coordinates outside it are clamped into the boundary cells, which
 //! keeps neighbouring cells neighbours (clamping is monotone), so nothing is missed.
@@ -45,7 +46,8 @@ struct Scene {
   double pair_cutoff = 0;    //!< axis distance below which a pair enters the list, 2R + skin [m]
   double centre_cutoff = 0;  //!< centre distance bound of listed pairs, 2R + 2a + skin [m]
   double wall_cutoff = 0;    //!< centre (cap) distance to a wall below which it is listed, R + skin [m]
-  Plane planes[kWalls];
+  int walls = 5;             //!< planes in use: 5 (open top) or 6 (with the lid)
+  Plane planes[kMaxWalls];
 };
 
 //! The lists proper, in CSR form over the particles (in the store's current order).

@@ -33,6 +33,9 @@ Parameters Parameters::from_case(const Case& c) {
   p.dt = c.number("/time/dem_step");
   p.gravity = c.vec3("/gravity");
   p.domain = c.vec3("/domain/size");
+  // A validated case always has /domain/top; the merged case of a run folder made before the key
+  // existed has not, and was run with the open top.
+  p.closed_top = c.has("/domain/top") && c.string("/domain/top") == "wall";
   auto& k = p.contact;
   k.normal_stiffness = c.number("/contact/normal_stiffness");
   k.tangential_stiffness_ratio = c.number("/contact/tangential_stiffness_ratio");

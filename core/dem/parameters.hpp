@@ -38,6 +38,9 @@ struct Parameters {
   double dt = 1e-5;               //!< DEM step [s]
   Vec3 gravity{0.0, 0.0, -9.81};  //!< [m/s^2]
   Vec3 domain{0.15, 0.15, 1.05};  //!< column [0,Lx]x[0,Ly]x[0,Lz]; walls at x, y = 0, L and z = 0 [m]
+  //! /domain/top "wall": a particle wall (the lid) at z = Lz with the wall contact law; the gas
+  //! passes through it (the fluid solver does not see it). false ("open"): particles may leave.
+  bool closed_top = true;
   ContactParameters contact;
   bool frozen = false;  //!< particles do not move (fixed bed): the engine does nothing
   int threads = 0;      //!< OpenMP threads; 0: omp_get_max_threads()

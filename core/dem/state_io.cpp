@@ -16,6 +16,11 @@ std::vector<Vec3> read_rows3(const h5::Group& g, const std::string& name, std::s
 
 void write_contact_state(h5::Group& g, const ContactState& c) {
   g.set_attribute("step", c.step);
+  if (c.lid.present) {  // a closed top only: an open column's state keeps its earlier layout
+    g.set_attribute("lid_contact_starts", c.lid.contact_starts);
+    g.set_attribute("lid_impulse", c.lid.impulse);
+    g.set_attribute("lid_peak_force", c.lid.peak_force);
+  }
   const std::size_t np = c.pairs.size(), nw = c.walls.size(), n = c.ids.size();
   std::vector<std::int64_t> id_a(np), id_b(np), wid(nw);
   std::vector<std::int32_t> wall(nw), cap(nw);
@@ -50,6 +55,12 @@ void write_contact_state(h5::Group& g, const ContactState& c) {
 ContactState read_contact_state(const h5::Group& g) {
   ContactState c;
   c.step = g.int_attribute("step");
+  if (g.has_attribute("lid_contact_starts")) {
+    c.lid.present = true;
+    c.lid.contact_starts = g.int_attribute("lid_contact_starts");
+    c.lid.impulse = g.double_attribute("lid_impulse");
+    c.lid.peak_force = g.double_attribute("lid_peak_force");
+  }
   const auto id_a = g.read_dataset<std::int64_t>("pairs/id_a");
   const auto id_b = g.read_dataset<std::int64_t>("pairs/id_b");
   const std::size_t np = id_a.size();
