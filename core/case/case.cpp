@@ -542,6 +542,29 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
         errors.add(v.where(p) + ": " + shortest_text(*x) + " s is shorter than one DEM step (" + shortest_text(*dem) +
                    " s)");
   }
+  // The inlet schedule: finite times from 0, strictly increasing; fractions of U0 >= 0.
+  const json::json_pointer schedule_p("/fluid/inlet/schedule");
+  if (c.contains(schedule_p) && c.at(schedule_p).is_array()) {
+    const json& points = c.at(schedule_p);
+    double previous = 0.0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const json& q = points[i];
+      if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number()) continue;  // the schema said so
+      const std::string at = v.where(schedule_p.to_string() + "/" + std::to_string(i));
+      const double t = q[0].get<double>(), f = q[1].get<double>();
+      if (!std::isfinite(t) || !std::isfinite(f))
+        errors.add(at + ": [" + shortest_text(t) + ", " + shortest_text(f) +
+                   "] is not finite; give [time_s, fraction of U0] as finite numbers");
+      else if (i == 0 && t != 0.0)
+        errors.add(at + ": the schedule starts at " + shortest_text(t) + " s; its first time must be 0 s");
+      else if (i > 0 && !(t > previous))
+        errors.add(at + ": time " + shortest_text(t) + " s does not follow " + shortest_text(previous) +
+                   " s; times must increase strictly");
+      else if (f < 0.0)
+        errors.add(at + ": fraction " + shortest_text(f) + " of U0 is negative; must be >= 0 (1 = u_over_umf)");
+      if (std::isfinite(t)) previous = t;
+    }
+  }
   // Shape.
   const json::json_pointer shape_p("/particles/shape");
   const std::string shape = c.contains(shape_p) && c.at(shape_p).is_string() ? c.at(shape_p).get<std::string>() : "";

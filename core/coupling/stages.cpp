@@ -155,8 +155,8 @@ class FluidStage : public pipeline::CouplingStage {
            printf_g(p_->cfd_step) + " s, " + fluid::to_string(c.convection) + " convection, " +
            fluid::to_string(c.walls) + " walls, implicit drag, projection with PCG (tolerance " +
            printf_g(c.pressure_tolerance) + "), eps time derivative: " + fluid::to_string(c.eps_time_derivative) +
-           "; inlet " + printf_g(c.inlet_superficial_velocity()) + " m/s superficial (ramp " + printf_g(c.ramp_time) +
-           " s)" + (averages_ ? "; " + averages_->describe() : std::string());
+           "; inlet " + printf_g(c.inlet_superficial_velocity()) + " m/s superficial (" + c.describe_inlet() + ")" +
+           (averages_ ? "; " + averages_->describe() : std::string());
   }
 
   void step(ParticleStore& particles, double t) override {

@@ -277,6 +277,12 @@ class Simulation {
     s.add_column("bed_height", "m");
     s.add_column("particles_outside", "1");
     s.add_column("coordination_number", "1");
+    if (params_.closed_top) {  // the lid's columns exist only with a closed top (open: the earlier layout)
+      s.add_column("lid_contacts", "1", 1, "touching lid contacts at the sample (rods: per cap)");
+      s.add_column("lid_force", "N", 1, "upward force of the particles on the lid at the sample");
+      s.add_column("lid_contact_starts", "1", 1, "lid contacts that began since t = 0 (every DEM step counted)");
+      s.add_column("lid_impulse", "N s", 1, "time integral of the upward force on the lid since t = 0");
+    }
     s.add_column("mixing_entropy", "1", 1, mixing_.enabled ? "" : "mixing analysis off (/analysis/mixing is null)");
     if (mixing_.enabled) s.add_column("lacey_index", "1", 1, "NaN where undefined (one colour present)");
     const bool fluid = out_.header().fluid.has_value();
@@ -461,6 +467,39 @@ class Simulation {
     return n;
   }
 
+  //! The lid's totals over the whole run and over its last half (from the cumulative series, as
+  //! mean_pressure_drop_pa uses the last half): contacts that began per second, the mean upward
+  //! force on the lid [N] and its peak; forces also over the bed weight M g.
+  nlohmann::json lid_summary() const {
+    const dem::Statistics& st = dem_.statistics();
+    const double t = dem_.time();
+    const double weight = store_.mass * static_cast<double>(store_.size()) * norm(params_.gravity);
+    auto per = [](double x, double y) { return y > 0.0 ? nlohmann::json(x / y) : nlohmann::json(nullptr); };
+    nlohmann::json j = {{"contacts_final", st.lid_contacts},
+                        {"contact_starts", st.lid_contact_starts},
+                        {"contact_starts_per_s", per(static_cast<double>(st.lid_contact_starts), t)},
+                        {"impulse_n_s", st.lid_impulse},
+                        {"mean_force_n", per(st.lid_impulse, t)},
+                        {"peak_force_n", st.lid_peak_force},
+                        {"peak_force_over_weight", per(st.lid_peak_force, weight)}};
+    // the last half: from the first series row at or after t/2 to now
+    const io::Series& series = out_.series();
+    const std::vector<double>& time = series.time();
+    std::size_t k = 0;
+    while (k < time.size() && time[k] < 0.5 * t) ++k;
+    nlohmann::json starts = nullptr, force = nullptr;
+    if (k < time.size() && t > time[k]) {
+      const double span = t - time[k];
+      starts = (static_cast<double>(st.lid_contact_starts) - series.values("lid_contact_starts")[k]) / span;
+      force = (st.lid_impulse - series.values("lid_impulse")[k]) / span;
+    }
+    j["last_half_from_s"] = k < time.size() ? nlohmann::json(time[k]) : nlohmann::json(nullptr);
+    j["contact_starts_per_s_last_half"] = starts;
+    j["mean_force_n_last_half"] = force;
+    j["mean_force_over_weight_last_half"] = force.is_null() ? force : per(force.get<double>(), weight);
+    return j;
+  }
+
   std::vector<Vec3> axes_by_id() const {
     const auto order = order_by_id(store_);
     std::vector<Vec3> axes(order.size());
@@ -480,6 +519,13 @@ class Simulation {
     s.set("bed_height", analysis::bed_height(store_.position));
     s.set("particles_outside", static_cast<double>(count_outside()));
     s.set("coordination_number", dem_.statistics().contacts_per_particle);
+    if (params_.closed_top) {
+      const dem::Statistics& st = dem_.statistics();
+      s.set("lid_contacts", static_cast<double>(st.lid_contacts));
+      s.set("lid_force", st.lid_force);
+      s.set("lid_contact_starts", static_cast<double>(st.lid_contact_starts));
+      s.set("lid_impulse", st.lid_impulse);
+    }
     if (mixing_.enabled) {
       const auto m = analysis::mixing(store_.position, store_.colour, mixing_.grid);
       s.set("mixing_entropy", m.entropy);
@@ -577,6 +623,7 @@ class Simulation {
     s["particles_outside"] = count_outside();
     s["kinetic_energy_j"] = dem_.kinetic_energy();
     s["contacts_per_particle"] = dem_.statistics().contacts_per_particle;
+    if (params_.closed_top) s["lid"] = lid_summary();
     if (mixing_.enabled) {
       const auto m = analysis::mixing(store_.position, store_.colour, mixing_.grid);
       const io::Series& series = out_.series();
@@ -701,6 +748,21 @@ void warn_outside_validity(const nlohmann::json& summary) {
   }
 }
 
+// With a closed top (/domain/top "wall") every particle starts below the lid: one reaching above
+// z = Lz would start inside the lid's contact.
+void check_below_lid(const Case& c, const ParticleStore& store) {
+  if (!dem::Parameters::from_case(c).closed_top) return;
+  const double Lz = c.vec3("/domain/size").z, R = store.shape.radius(), a = store.shape.half_segment();
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    const double top = store.position[i].z + R + (store.shape.is_rod() ? a * std::fabs(store.axis[i].z) : 0.0);
+    if (top > Lz)
+      throw InputError(c.where("/domain/top") + ": \"wall\" closes the column at z = Lz = " + printf_g(Lz) +
+                       " m, but particle " + std::to_string(store.id[i]) + " reaches z = " + printf_g(top) +
+                       " m (centre " + printf_g(store.position[i].z) +
+                       " m); start every particle below the lid, or set /domain/top to \"open\"");
+  }
+}
+
 bool stderr_is_terminal(std::optional<bool> requested) { return requested.value_or(::isatty(2) == 1); }
 
 // Logs into the folder's run.log for the lifetime of the object.
@@ -731,6 +793,7 @@ RunResult run_case(const RunOptions& options) {
   spdlog::info("fluidbed run {} -> {}", options.case_file.string(), dir.string());
   omp_set_num_threads(threads);
   InitialBed bed = initial_bed(c, threads);
+  check_below_lid(c, bed.particles);
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages = make_stages(c, bed.particles);
   if (stages.empty()) check_dem_only(c);
 

@@ -35,6 +35,8 @@ TEST_CASE("the DEM parameters' member defaults are the schema's", "[case][defaul
   CHECK(s.gravity == d.gravity);
   CHECK(s.domain == d.domain);
   CHECK(s.frozen == d.frozen);
+  CHECK(s.closed_top == d.closed_top);  // /domain/top "wall"
+  CHECK(s.closed_top);
   const auto& dc = d.contact;
   const auto& sc = s.contact;
   CHECK(sc.normal_stiffness == dc.normal_stiffness);
@@ -85,6 +87,8 @@ TEST_CASE("the fluid and void-fraction member defaults are the schema's", "[case
   CHECK(s.density == d.density);
   CHECK(s.viscosity == d.viscosity);
   CHECK(s.ramp_time == d.ramp_time);
+  CHECK(s.schedule.empty());  // no /fluid/inlet/schedule or hold: the ramp
+  CHECK(d.schedule.empty());
   CHECK(s.walls == d.walls);
   CHECK(s.convection == d.convection);
   CHECK(s.eps_min == d.eps_min);

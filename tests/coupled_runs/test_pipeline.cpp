@@ -188,7 +188,8 @@ TEST_CASE("pipeline: a particle above the column top feels no gas and puts nothi
   bed.velocity[243] = {0.0, 0.0, 1.0};
   bed.omega[243] = {};
   io::write_particle_state(dir / "bed.h5", bed, {{"made_by", "tests/coupled_runs"}});
-  const Json s = run_coupled(case_file, dir / "out", {"/particles/count=244"});
+  // an open top: with the lid (the default) a particle above it is an input error
+  const Json s = run_coupled(case_file, dir / "out", {"/particles/count=244", "/domain/top=open"});
   REQUIRE(s["status"] == "finished");
   h5::File f = h5::File::open(dir / "out" / "results.h5");
   const auto times = f.read_dataset<double>("particles/time");

@@ -357,6 +357,84 @@ TEST_CASE("run: bad input fails with exit 2 and a one-line message, before any w
   }
   CHECK(cli({"run", "--resume", "nowhere"}, dir).status == 2);
   CHECK(cli({"run", "--resume", "x", case_file.string()}, dir).status == 2);
+  // the bed reaches z = 0.035 m, above a lid at 0.02 m (checked once the bed is loaded)
+  const Cli lid =
+      cli({"run", case_file.string(), "--out", "bad_lid", "--set", "/domain/size=[0.052, 0.052, 0.02]"}, dir);
+  CHECK(lid.status == 2);
+  const auto at = lid.err.find("error: ");
+  REQUIRE(at != std::string::npos);
+  const std::string line = lid.err.substr(at, lid.err.find('\n', at) - at);  // one line, the last
+  CHECK(lid.err.find('\n', at) == lid.err.size() - 1);
+  CHECK(line.find("tiny.json: /domain/top: \"wall\" closes the column at z = Lz = 0.02 m, but particle ") !=
+        std::string::npos);
+  CHECK(line.find("set /domain/top to \"open\"") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "bad_lid" / "summary.json"));
+}
+
+TEST_CASE("run: the lid contacts go to the series and summary.json, an open top keeps the earlier layout") {
+  // four spheres thrown up at 2 m/s in a 0.1 m column: each meets the lid once (at about 1.8 m/s)
+  const fs::path dir = scratch("run_lid");
+  fs::create_directories(dir);
+  Json list = Json::array();
+  for (int k = 0; k < 4; ++k)
+    list.push_back({{"position", {0.012 + 0.025 * (k % 2), 0.012 + 0.025 * (k / 2), 0.05}}, {"velocity", {0, 0, 2.0}}});
+  const Json c = {
+      {"domain", {{"size", {0.05, 0.05, 0.1}}}},
+      {"time", {{"end", 0.1}}},
+      {"particles",
+       {{"count", 4}, {"shape", "sphere"}, {"diameter", 5.3e-3}, {"density", 1442.0}, {"initial", {{"list", list}}}}},
+      {"output", {{"snapshot_interval", 0.05}, {"series_interval", 0.01}, {"checkpoint_interval", 0.05}}}};
+  write_file_atomically(dir / "lid.json", c.dump(2));
+  const Cli r = cli({"run", "lid.json", "--out", "wall", "--threads", "1"}, dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Json s = read_json(dir / "wall" / "summary.json");
+  CHECK(s["particles_outside"] == 0);
+  REQUIRE(s.contains("lid"));
+  const Json& lid = s["lid"];
+  CHECK(lid["contact_starts"] == 4);
+  CHECK(lid["contacts_final"] == 0);
+  CHECK(lid["contact_starts_per_s"].get<double>() == Approx(40.0).epsilon(1e-9));
+  // each sphere hits at v = sqrt(2^2 - 2 g 0.045) and leaves at about 0.44 v: m (1 + e) v in all
+  const double m = 1442.0 * 3.141592653589793 / 6.0 * std::pow(5.3e-3, 3), v = std::sqrt(4.0 - 2 * 9.81 * 0.04735);
+  CHECK(lid["impulse_n_s"].get<double>() == Approx(4 * m * 1.44 * v).epsilon(0.03));
+  CHECK(lid["mean_force_n"].get<double>() == Approx(lid["impulse_n_s"].get<double>() / 0.1).epsilon(1e-9));
+  CHECK(lid["peak_force_n"].get<double>() > 0.0);
+  CHECK(lid["contact_starts_per_s_last_half"] == 0.0);  // all before 0.05 s
+  CHECK(lid["last_half_from_s"].get<double>() == Approx(0.05).epsilon(1e-12));
+  {
+    h5::File f = h5::File::open(dir / "wall" / "results.h5");
+    for (const char* col :
+         {"series/lid_contacts", "series/lid_force", "series/lid_contact_starts", "series/lid_impulse"})
+      CHECK(f.contains(col));
+    CHECK(f.read_dataset<double>("series/lid_contact_starts").back() == 4.0);
+    CHECK(f.open_dataset("series/lid_impulse").string_attribute("units") == "N s");
+  }
+  CHECK(read_text_file(dir / "wall" / "run.log").find("the lid at z = Lz (closed top)") != std::string::npos);
+  // resumed from the checkpoint at 0.05 s, bit for bit
+  {
+    const Cli again = cli({"run", "lid.json", "--out", "wall2", "--threads", "1", "--set", "/time/end=0.05"}, dir);
+    REQUIRE(again.status == 0);
+    const Cli on = cli({"run", "--resume", "wall2", "--set", "/time/end=0.1"}, dir);
+    INFO(on.err);
+    REQUIRE(on.status == 0);
+    check_same_results(dir / "wall" / "results.h5", dir / "wall2" / "results.h5");
+    CHECK(read_json(dir / "wall2" / "summary.json")["lid"]["impulse_n_s"] == lid["impulse_n_s"]);
+  }
+  // open: the spheres fly out, no lid columns, no lid in the summary
+  const Cli o = cli({"run", "lid.json", "--out", "open", "--threads", "1", "--set", "/domain/top=open"}, dir);
+  REQUIRE(o.status == 0);
+  const Json so = read_json(dir / "open" / "summary.json");
+  CHECK(so["particles_outside"] == 4);
+  CHECK_FALSE(so.contains("lid"));
+  h5::File f = h5::File::open(dir / "open" / "results.h5");
+  CHECK_FALSE(f.contains("series/lid_contacts"));
+  CHECK(read_text_file(dir / "open" / "run.log").find("5 walls (open top)") != std::string::npos);
+  // a bad choice names the key and the choices
+  const Cli bad = cli({"run", "lid.json", "--out", "bad", "--set", "/domain/top=lid"}, dir);
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("/domain/top: 'lid' is not a valid choice") != std::string::npos);
+  CHECK(bad.err.find("valid: wall, open") != std::string::npos);
 }
 
 TEST_CASE("run: a failure while running exits 1 and leaves summary.json saying why") {
