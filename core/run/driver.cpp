@@ -753,14 +753,18 @@ void warn_outside_validity(const nlohmann::json& summary) {
 void check_below_lid(const Case& c, const ParticleStore& store) {
   if (!dem::Parameters::from_case(c).closed_top) return;
   const double Lz = c.vec3("/domain/size").z, R = store.shape.radius(), a = store.shape.half_segment();
-  for (std::size_t i = 0; i < store.size(); ++i) {
-    const double top = store.position[i].z + R + (store.shape.is_rod() ? a * std::fabs(store.axis[i].z) : 0.0);
-    if (top > Lz)
-      throw InputError(c.where("/domain/top") + ": \"wall\" closes the column at z = Lz = " + printf_g(Lz) +
-                       " m, but particle " + std::to_string(store.id[i]) + " reaches z = " + printf_g(top) +
-                       " m (centre " + printf_g(store.position[i].z) +
-                       " m); start every particle below the lid, or set /domain/top to \"open\"");
-  }
+  auto top_of = [&](std::size_t i) {
+    return store.position[i].z + R + (store.shape.is_rod() ? a * std::fabs(store.axis[i].z) : 0.0);
+  };
+  std::size_t above = 0, first = 0;  // the lowest id above, for a message that does not depend on the order
+  for (std::size_t i = 0; i < store.size(); ++i)
+    if (top_of(i) > Lz && (above++ == 0 || store.id[i] < store.id[first])) first = i;
+  if (above == 0) return;
+  throw InputError(c.where("/domain/top") + ": \"wall\" closes the column at z = Lz = " + printf_g(Lz) +
+                   " m, but particle " + std::to_string(store.id[first]) + " reaches z = " + printf_g(top_of(first)) +
+                   " m (centre " + printf_g(store.position[first].z) + " m; " + std::to_string(above) + " of " +
+                   std::to_string(store.size()) +
+                   " particles reach above it); start every particle below the lid, or set /domain/top to \"open\"");
 }
 
 bool stderr_is_terminal(std::optional<bool> requested) { return requested.value_or(::isatty(2) == 1); }
