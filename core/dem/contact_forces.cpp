@@ -179,13 +179,13 @@ FLUIDBED_HOT void scatter_batch(const BatchRefs& b, int n, const PairRefs& l, Ve
   }
 }
 
-//! Step 4: the wall contacts of rows [first_row, last_row) (few contacts: scalar).
 //! The lid's counts of one thread range.
 struct LidTally {
   std::int64_t contacts = 0, starts = 0;
   double force = 0.0;  //!< upward, on the lid [N]
 };
 
+//! Step 4: the wall contacts of rows [first_row, last_row) (few contacts: scalar); the lid's into `lid`.
 template <bool Rod, RollingModel Rolling, bool Update>
 FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row, std::int32_t last_row,
                                         const ParticleRefs& p, Vec3* F, Vec3* T, std::int64_t& wall_contacts,
