@@ -754,6 +754,28 @@ void warn_outside_validity(const nlohmann::json& summary) {
   }
 }
 
+// Every particle starts with its centre inside the column's side walls and above the bottom plate
+// (and finite): a bed made for a wider column, or a damaged one, would start inside the walls'
+// contacts and be thrown out at the first step.
+void check_inside_column(const Case& c, const ParticleStore& store) {
+  const Vec3 L = c.vec3("/domain/size");
+  auto outside = [&](std::size_t i) {
+    const Vec3& x = store.position[i];
+    return !(x.x >= 0.0 && x.x <= L.x && x.y >= 0.0 && x.y <= L.y && x.z >= 0.0 && std::isfinite(x.z));
+  };
+  std::size_t count = 0, first = 0;  // the lowest id outside, for a message that does not depend on the order
+  for (std::size_t i = 0; i < store.size(); ++i)
+    if (outside(i) && (count++ == 0 || store.id[i] < store.id[first])) first = i;
+  if (count == 0) return;
+  const Vec3& x = store.position[first];
+  throw InputError(c.where("/domain/size") + ": the column is [0, " + printf_g(L.x) + "] x [0, " + printf_g(L.y) +
+                   "] m above z = 0, but particle " + std::to_string(store.id[first]) + " starts at (" + printf_g(x.x) +
+                   ", " + printf_g(x.y) + ", " + printf_g(x.z) + ") m (" + std::to_string(count) + " of " +
+                   std::to_string(store.size()) +
+                   " particles outside); the initial particles were made for another column: make the bed again "
+                   "(/particles/initial/generate) or fix /domain/size");
+}
+
 // With a closed top (/domain/top "wall") every particle starts below the lid: one reaching above
 // z = Lz would start inside the lid's contact.
 void check_below_lid(const Case& c, const ParticleStore& store) {
@@ -803,6 +825,7 @@ RunResult run_case(const RunOptions& options) {
   spdlog::info("fluidbed run {} -> {}", options.case_file.string(), dir.string());
   omp_set_num_threads(threads);
   InitialBed bed = initial_bed(c, threads);
+  check_inside_column(c, bed.particles);
   check_below_lid(c, bed.particles);
   std::vector<std::unique_ptr<pipeline::CouplingStage>> stages = make_stages(c, bed.particles);
   if (stages.empty()) check_dem_only(c);

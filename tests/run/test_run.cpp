@@ -369,6 +369,15 @@ TEST_CASE("run: bad input fails with exit 2 and a one-line message, before any w
         std::string::npos);
   CHECK(line.find("set /domain/top to \"open\"") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "bad_lid" / "summary.json"));
+  // a bed made for a wider column (once ran, with the gas at 890 m/s, until the CFL guard stopped it)
+  const Cli narrow =
+      cli({"run", case_file.string(), "--out", "bad_narrow", "--set", "/domain/size=[0.03, 0.052, 0.2]"}, dir);
+  INFO(narrow.err);
+  CHECK(narrow.status == 2);
+  CHECK(narrow.err.find("--set: /domain/size: the column is [0, 0.03] x [0, 0.052] m above z = 0, but particle ") !=
+        std::string::npos);
+  CHECK(narrow.err.find("the initial particles were made for another column") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "bad_narrow" / "summary.json"));
 }
 
 TEST_CASE("run: the lid contacts go to the series and summary.json, an open top keeps the earlier layout") {
