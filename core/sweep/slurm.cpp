@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -137,28 +139,35 @@ std::string first_line(const std::string& text) {
 fs::path slurm_dir(const fs::path& out) { return out / "slurm"; }
 fs::path submitted_file(const fs::path& out) { return slurm_dir(out) / "submitted.json"; }
 
-// The job ids of earlier submissions (OUT/slurm/submitted.json), newest last.
-std::vector<std::string> submitted_jobs(const fs::path& out) {
+// The earlier submissions (OUT/slurm/submitted.json), newest last: job id -> its tasks (array
+// index -> run name; empty for the bed job). A queued task is known by the run it was given, so a
+// sweep edited between submissions never has a run submitted twice.
+std::vector<std::pair<std::string, std::map<std::size_t, std::string>>> submitted_jobs(const fs::path& out) {
   std::error_code ec;
   if (!fs::is_regular_file(submitted_file(out), ec)) return {};
-  std::vector<std::string> ids;
+  std::vector<std::pair<std::string, std::map<std::size_t, std::string>>> jobs;
   try {
     const auto j = nlohmann::json::parse(read_text_file(submitted_file(out)));
-    for (const auto& s : j.at("submissions"))
-      for (const char* key : {"beds_job", "runs_job"})
-        if (s.contains(key) && s.at(key).is_string()) ids.push_back(s.at(key).get<std::string>());
+    for (const auto& s : j.at("submissions")) {
+      if (s.contains("beds_job")) jobs.push_back({s.at("beds_job").get<std::string>(), {}});
+      if (!s.contains("runs_job")) continue;
+      std::map<std::size_t, std::string> tasks;
+      for (const auto& [index, name] : s.at("tasks").items()) tasks[std::stoul(index)] = name.get<std::string>();
+      jobs.push_back({s.at("runs_job").get<std::string>(), tasks});
+    }
   } catch (const std::exception& e) {
     throw RunError(submitted_file(out).string() + ": cannot read the earlier submissions (" + e.what() +
                    "); if none of its jobs is queued, delete the file");
   }
-  return ids;
+  return jobs;
 }
 
-// Array index -> "JOB_INDEX STATE" for every task of `jobs` still known to Slurm (pending,
-// running, completing, requeued, suspended): squeue lists nothing else.
-std::map<std::size_t, std::string> queued_tasks(const std::vector<std::string>& jobs, bool* has_beds_job) {
-  std::map<std::size_t, std::string> queued;
-  for (const auto& job : jobs) {
+// Run name -> "JOB_INDEX STATE" for every task of the earlier submissions still known to Slurm
+// (pending, running, completing, requeued, suspended: squeue lists nothing else).
+std::map<std::string, std::string> queued_runs(
+    const std::vector<std::pair<std::string, std::map<std::size_t, std::string>>>& jobs, bool* beds_job_queued) {
+  std::map<std::string, std::string> queued;
+  for (const auto& [job, tasks] : jobs) {
     const Captured q = capture({"squeue", "--noheader", "--array", "--jobs=" + job, "--format=%F %K %T"});
     if (q.exit_code == 127)
       throw RunError("fluidbed compare --backend slurm: cannot run squeue (" + q.err +
@@ -172,16 +181,27 @@ std::map<std::size_t, std::string> queued_tasks(const std::vector<std::string>& 
     std::string array_job, index, state;
     while (in >> array_job >> index >> state) {
       if (index == "N/A") {  // not an array: the bed job
-        if (has_beds_job) *has_beds_job = true;
+        if (beds_job_queued) *beds_job_queued = true;
         continue;
       }
       try {
-        queued[static_cast<std::size_t>(std::stoul(index))] = array_job + "_" + index + " " + state;
+        if (auto t = tasks.find(std::stoul(index)); t != tasks.end())
+          queued[t->second] = array_job + "_" + index + " " + state;
       } catch (const std::exception&) {
       }
     }
   }
   return queued;
+}
+
+// The run list's file name: one per distinct list ("runs-<FNV-1a of the list>.txt"), so that a
+// queued task of an earlier submission keeps reading the list it was submitted with.
+std::string runs_list_name(const std::string& list) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : list) h = (h ^ c) * 1099511628211ull;
+  char name[32];
+  std::snprintf(name, sizeof name, "runs-%08llx.txt", static_cast<unsigned long long>(h & 0xffffffffull));
+  return name;
 }
 
 // "0,2-4,7" from sorted indices.
@@ -226,7 +246,7 @@ SlurmPlan plan_slurm(const Sweep& sweep, const SlurmOptions& options) {
                      " holds a space, quote, '$', '%' or backslash, which #SBATCH lines cannot carry; choose "
                      "another --out");
   bool beds_job_queued = false;
-  const auto queued = queued_tasks(submitted_jobs(out), &beds_job_queued);
+  const auto queued = queued_runs(submitted_jobs(out), &beds_job_queued);
 
   SlurmPlan plan;
   std::set<fs::path> beds;
@@ -234,7 +254,7 @@ SlurmPlan plan_slurm(const Sweep& sweep, const SlurmOptions& options) {
   for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
     const PlannedRun& run = sweep.runs[i];
     plan.runs_list += run.name + "\n";
-    if (auto q = queued.find(i); q != queued.end()) {
+    if (auto q = queued.find(run.name); q != queued.end()) {
       plan.queued.push_back(run.name + " (" + q->second + ")");
       continue;
     }
@@ -279,6 +299,7 @@ SlurmPlan plan_slurm(const Sweep& sweep, const SlurmOptions& options) {
         "fluidbed compare --backend slurm: the bed job of the last submission is still queued; wait for "
         "it (squeue) before submitting again");
   plan.beds.assign(beds.begin(), beds.end());
+  plan.runs_list_name = runs_list_name(plan.runs_list);
 
   const std::string stamp = io::utc_timestamp();
   const std::string header = "#!/bin/bash\n# Written by fluidbed compare --backend slurm, " + stamp +
@@ -293,8 +314,8 @@ SlurmPlan plan_slurm(const Sweep& sweep, const SlurmOptions& options) {
   if (!plan.tasks.empty()) {
     std::string array = array_ranges(plan.tasks);
     if (options.max_running > 0) array += "%" + std::to_string(options.max_running);
-    std::string s = header +
-                    "# One array task per run: array index k is line k + 1 of runs.txt. Each task starts its run,\n"
+    std::string s = header + "# One array task per run: array index k is line k + 1 of " + plan.runs_list_name +
+                    ". Each task starts its run,\n"
                     "# resumes it from its checkpoint, or skips it when finished; the run checkpoints and exits 3\n"
                     "# on the time limit's SIGTERM or on USR1 " +
                     std::to_string(options.signal_lead_s) + " s before it.\n";
@@ -303,8 +324,8 @@ SlurmPlan plan_slurm(const Sweep& sweep, const SlurmOptions& options) {
     s += "#SBATCH --output=" + logs + "/slurm-%A_%a.out\n#SBATCH --open-mode=append\n";
     s += "#SBATCH --signal=USR1@" + std::to_string(options.signal_lead_s) + "\n#SBATCH --requeue\n";
     s += common_directives(options) + "set -eu\n";
-    s += "run=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + shell_quoted((slurm_dir(out) / "runs.txt").string()) +
-         ")\n";
+    s += "run=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+         shell_quoted((slurm_dir(out) / plan.runs_list_name).string()) + ")\n";
     s += step_command(options, sweep, out, "--run \"$run\"");
     plan.runs_script = s;
   }
@@ -318,7 +339,7 @@ std::vector<std::string> submit_slurm(const Sweep& sweep, const SlurmOptions& op
   if (!ec) fs::create_directories(out / "logs", ec);
   if (!ec) fs::create_directories(out / "runs", ec);
   if (ec) throw RunError(dir.string() + ": cannot create the sweep folder: " + ec.message());
-  write_file_atomically(dir / "runs.txt", plan.runs_list);
+  write_file_atomically(dir / plan.runs_list_name, plan.runs_list);
 
   auto sbatch = [&](std::vector<std::string> argv, const std::string& what) {
     argv.insert(argv.begin(), {"sbatch", "--parsable"});

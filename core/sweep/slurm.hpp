@@ -1,7 +1,8 @@
 #pragma once
 // `fluidbed compare SWEEP --backend slurm` (docs/cluster.md): the sweep as Slurm batch jobs.
 //
-//   OUT/slurm/runs.txt       the sweep's run names, line k + 1 = array index k (every run, in file order)
+//   OUT/slurm/runs-<hash>.txt the sweep's run names, line k + 1 = array index k (every run, in file
+//                            order; one file per distinct list, so queued tasks keep theirs)
 //   OUT/slurm/beds.sbatch    one job that makes the bed files the runs generate (when some are missing
 //                            or made for another case)
 //   OUT/slurm/runs.sbatch    a job array, one task per run still to do, after the bed job
@@ -48,6 +49,7 @@ struct SlurmPlan {
   std::vector<std::string> skipped, queued;         //!< run names: finished; still in the queue (job id)
   std::vector<std::string> refused;                 //!< "run: why" (a folder of another case)
   std::string runs_list, beds_script, runs_script;  //!< file contents
+  std::string runs_list_name;                       //!< "runs-<hash>.txt"
 };
 
 //! Classifies the runs (finished, queued under the last submission, to do) and writes the scripts'

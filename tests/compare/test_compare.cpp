@@ -717,7 +717,12 @@ TEST_CASE("compare --backend slurm: the scripts, the submission, never a run twi
   CHECK(calls[0] == "--parsable " + (out / "slurm" / "beds.sbatch").string());
   CHECK(calls[1] ==
         "--parsable --dependency=afterok:1 --kill-on-invalid-dep=yes " + (out / "slurm" / "runs.sbatch").string());
-  CHECK(read_text_file(out / "slurm" / "runs.txt") == "tiny_0.002\ntiny_0.004\n");
+  std::vector<fs::path> lists;
+  for (const auto& e : fs::directory_iterator(out / "slurm"))
+    if (e.path().filename().string().rfind("runs-", 0) == 0) lists.push_back(e.path());
+  REQUIRE(lists.size() == 1);
+  CHECK(read_text_file(lists[0]) == "tiny_0.002\ntiny_0.004\n");
+  CHECK_THAT(read_text_file(out / "slurm" / "runs.sbatch"), Catch::Contains(lists[0].string()));
   CHECK(read_json(out / "slurm" / "submitted.json")["submissions"][0]["runs_job"] == "2");
   CHECK_THAT(read_text_file(out / "slurm" / "runs.sbatch"), Catch::Contains("#SBATCH --time=30\n"));
 
