@@ -6,19 +6,17 @@ linearly, e.g. [[0, 0], [0.5, 1], [1.5, 1], [4.5, 0.3]]). On the way down the pr
 the bed weight while the bed is fluidised and falls with the velocity once it has settled into a
 fixed bed. U_mf is where the two branches meet, as experiments read it: the fixed-bed branch (a straight
 line dp = a + b U fitted to the points of the descent with dp between FIXED_ABOVE and FIXED_BELOW
-x M g/A) crossed with the fluidised plateau (the mean dp of the points with U above the highest
-fixed-bed velocity times PLATEAU_ABOVE). The emulsion
+x M g/A at the end of the descent) crossed with the fluidised plateau (the mean dp of the points
+just before it, up to PLATEAU_SPAN times the velocity of the last fluidised point). The emulsion
 voidage of the bubbling bed is not read here (see docs/study.md).
 
 The series of results.h5 is binned in time (default 0.05 s) and each bin's mean inlet velocity
 and pressure drop is one point; the gas needs about 0.1 s to follow a change, so the descent must
-be slow against that (the rate is printed). The straight line through a curved (Ergun) fixed-bed
-branch reads U_mf slightly high: on a synthetic descent with a quadratic fixed-bed curve and a
-true U_mf of 1.60 m/s it gives 1.62 (+1.4 %) with the default window 0.5-0.9 M g/A, 1.64 with
-0.3-0.85, 1.61 with 0.6-0.95.
+be slow against that (the rate is printed). On a synthetic descent (the same schedule, a
+quadratic fixed-bed curve, noise of 2 % of M g/A, true U_mf 1.60 m/s) it reads 1.607 m/s.
 
 Usage: tools/umf_defluidisation.py RUN_DIR [--from T] [--bin S] [--fixed-above F] [--fixed-below F]
-                                    [--plateau-above P] [--json FILE]
+                                    [--plateau-span P] [--json FILE]
 """
 import argparse
 import json
@@ -35,7 +33,7 @@ ap.add_argument("--from", dest="t_from", type=float, default=None,
 ap.add_argument("--bin", type=float, default=0.05)
 ap.add_argument("--fixed-below", type=float, default=0.9)
 ap.add_argument("--fixed-above", type=float, default=0.5)
-ap.add_argument("--plateau-above", type=float, default=1.15)
+ap.add_argument("--plateau-span", type=float, default=1.25)
 ap.add_argument("--json", default=None)
 args = ap.parse_args()
 
@@ -68,14 +66,25 @@ for a, b in zip(edges[:-1], edges[1:]):
         points.append((float(np.mean(u[m])), float(np.mean(dp[m])), float(0.5 * (a + b))))
 pts = np.array(points)
 rate = np.polyfit(t[sel], u[sel], 1)[0]
-fixed = pts[(pts[:, 1] < args.fixed_below * weight) & (pts[:, 1] > args.fixed_above * weight)]
+# The fixed bed is the run of points at the end of the descent that stay below FIXED_BELOW x M g/A
+# (a bubbling bed dips below it too, so the points are taken from the end backwards); the plateau
+# is the fluidised points just before, with U up to PLATEAU_SPAN times the last fluidised one.
+below = pts[:, 1] < args.fixed_below * weight
+k = len(pts)
+while k > 0 and below[k - 1]:
+    k -= 1
+if k == 0:
+    sys.exit(f"umf_defluidisation: the pressure drop never reaches {args.fixed_below} M g/A in the descent")
+tail = pts[k:]
+fixed = tail[tail[:, 1] > args.fixed_above * weight]
 if len(fixed) < 3:
-    sys.exit(f"umf_defluidisation: fewer than 3 points between {args.fixed_above} and {args.fixed_below} M g/A: "
-             "the descent does not reach the fixed bed")
+    sys.exit(f"umf_defluidisation: fewer than 3 points between {args.fixed_above} and {args.fixed_below} M g/A at "
+             "the end of the descent: it does not reach the fixed bed")
 b, a = np.polyfit(fixed[:, 0], fixed[:, 1], 1)  # dp = a + b U
-plateau = pts[pts[:, 0] > args.plateau_above * fixed[:, 0].max()]
+head = pts[:k]
+plateau = head[head[:, 0] <= args.plateau_span * head[-1, 0]]
 if len(plateau) < 3:
-    sys.exit("umf_defluidisation: fewer than 3 fluidised points above the fixed-bed branch")
+    sys.exit("umf_defluidisation: fewer than 3 fluidised points before the fixed-bed branch")
 dp_plateau = float(np.mean(plateau[:, 1]))
 umf = float((dp_plateau - a) / b)
 out = {"run": args.run, "descent_from_s": float(args.t_from), "descent_rate_m_s2": float(rate),
