@@ -104,6 +104,31 @@ std::vector<std::string> case_differences(const fs::path& dir, const nlohmann::j
   return out;
 }
 
+fs::path generated_bed(const Case& c) {
+  if (!c.has("/particles/initial/generate") || !c.has("/particles/initial/file")) return {};
+  return fs::absolute(bed_file(c)).lexically_normal();
+}
+
+RunStatus run_status(const PlannedRun& plan, const fs::path& out) {
+  RunStatus r;
+  const fs::path dir = run_dir(out, plan.name);
+  // A case that does not load is run all the same, so that its own `fluidbed run` reports the error.
+  try {
+    r.planned = planned_case(plan);
+  } catch (const InputError&) {
+  }
+  r.state = folder_state(dir);
+  if (r.planned && r.state != FolderState::empty && r.state != FolderState::stale) {
+    const auto diff = case_differences(dir, r.planned->json(), &r.run_on_to);
+    if (!diff.empty())
+      r.refused = dir.string() + " holds a run of another case (differs at " +
+                  join(std::vector<std::string>(diff.begin(), diff.begin() + std::min<long>(3, diff.size()))) +
+                  (diff.size() > 3 ? ", and " + std::to_string(diff.size() - 3) + " more" : std::string()) +
+                  "); move the folder away or give this run another name";
+  }
+  return r;
+}
+
 int available_cores() {
   cpu_set_t set;
   CPU_ZERO(&set);
@@ -162,12 +187,6 @@ std::string last_error_line(const fs::path& log, std::uintmax_t offset) {
   return last_error.empty() ? last : last_error;
 }
 
-// The bed file a run generates when it is missing (/particles/initial/file with generate), or "".
-fs::path generated_bed(const Case& c) {
-  if (!c.has("/particles/initial/generate") || !c.has("/particles/initial/file")) return {};
-  return fs::absolute(bed_file(c)).lexically_normal();
-}
-
 struct Task {
   std::size_t index = 0;  // into sweep.runs
   bool resume = false;
@@ -219,28 +238,16 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
     const fs::path dir = run_dir(options.out, plan.name);
     Task task;
     task.index = i;
-    // The planned case, for the folder check and the shared bed; a case that does not load is run
-    // all the same, so that its own `fluidbed run` reports the error.
-    std::optional<Case> planned;
-    try {
-      planned = planned_case(plan);
-    } catch (const InputError&) {
+    const RunStatus status = run_status(plan, options.out);
+    const FolderState state = status.state;
+    task.run_on_to = status.run_on_to;
+    if (!status.refused.empty()) {
+      outcomes[i].action = "refused";
+      outcomes[i].error = status.refused;
+      spdlog::error("compare: {}: refused: {}", run_label(sweep, i), outcomes[i].error);
+      continue;
     }
-    const FolderState state = folder_state(dir);
-    if (planned && state != FolderState::empty && state != FolderState::stale) {
-      const auto diff = case_differences(dir, planned->json(), &task.run_on_to);
-      if (!diff.empty()) {
-        outcomes[i].action = "refused";
-        outcomes[i].error =
-            dir.string() + " holds a run of another case (differs at " +
-            join(std::vector<std::string>(diff.begin(), diff.begin() + std::min<long>(3, diff.size()))) +
-            (diff.size() > 3 ? ", and " + std::to_string(diff.size() - 3) + " more" : std::string()) +
-            "); move the folder away or give this run another name";
-        spdlog::error("compare: {}: refused: {}", run_label(sweep, i), outcomes[i].error);
-        continue;
-      }
-    }
-    if (state == FolderState::finished && !task.run_on_to) {
+    if (status.skip()) {
       outcomes[i].action = "skipped";
       ++skipped;
       continue;
@@ -263,7 +270,7 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
       } catch (const std::exception&) {
       }
     }
-    if (planned) task.bed = generated_bed(*planned);
+    if (status.planned) task.bed = generated_bed(*status.planned);
     outcomes[i].action = "not run";
     queue.push_back(task);
   }

@@ -48,6 +48,20 @@ Case planned_case(const PlannedRun& plan);
 std::vector<std::string> case_differences(const std::filesystem::path& dir, const nlohmann::json& planned,
                                           std::optional<double>* run_on_to = nullptr);
 
+//! Where a planned run stands against its folder, as run_sweep and the Slurm backend see it.
+struct RunStatus {
+  FolderState state = FolderState::empty;
+  std::optional<Case> planned;      //!< the run's case; absent if it does not load (its run reports why)
+  std::optional<double> run_on_to;  //!< finished or stopped earlier and to be run on to this later end
+  std::string refused;              //!< non-empty: the folder holds a run of another case (why)
+  bool skip() const { return refused.empty() && state == FolderState::finished && !run_on_to; }
+};
+RunStatus run_status(const PlannedRun& plan, const std::filesystem::path& out);
+
+//! The bed file a run generates when it is missing (/particles/initial/file with generate),
+//! absolute; "" if none.
+std::filesystem::path generated_bed(const Case& c);
+
 //! Threads per run: `requested`, else max(1, cores / jobs), with cores the CPUs this process may
 //! use (sched_getaffinity).
 int threads_per_run(int jobs, std::optional<int> requested);

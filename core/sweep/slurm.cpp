@@ -258,34 +258,26 @@ SlurmPlan plan_slurm(const Sweep& sweep, const SlurmOptions& options) {
       plan.queued.push_back(run.name + " (" + q->second + ")");
       continue;
     }
-    const fs::path dir = run_dir(out, run.name);
-    const FolderState state = folder_state(dir);
-    std::optional<Case> planned;
-    try {
-      planned = planned_case(run);
-    } catch (const InputError&) {
-      // submitted all the same: its task's `fluidbed run` reports the error in its log
+    const RunStatus status = run_status(run, out);
+    if (!status.refused.empty()) {
+      plan.refused.push_back(run.name + ": " + status.refused);
+      continue;
     }
-    std::optional<double> run_on_to;
-    if (planned && state != FolderState::empty && state != FolderState::stale) {
-      const auto diff = case_differences(dir, planned->json(), &run_on_to);
-      if (!diff.empty()) {
-        plan.refused.push_back(run.name + ": " + dir.string() + " holds a run of another case (differs at " +
-                               diff.front() + ")");
-        continue;
-      }
-    }
-    if (state == FolderState::finished && !run_on_to) {
+    if (status.skip()) {
       plan.skipped.push_back(run.name);
       continue;
     }
     plan.tasks.push_back(i);
-    if (planned && state != FolderState::resumable && state != FolderState::finished &&
-        planned->has("/particles/initial/generate") && planned->has("/particles/initial/file")) {
-      const fs::path bed = absolute_normal(bed_file(*planned));
-      if (!run::bed_file_is_current(*planned)) beds.insert(bed);
+    // A run that starts afresh (not resumed) and generates its bed.
+    const fs::path bed =
+        status.state == FolderState::resumable || status.state == FolderState::finished || !status.planned
+            ? fs::path()
+            : generated_bed(*status.planned);
+    if (!bed.empty()) {
+      const Case& planned = *status.planned;
+      if (!run::bed_file_is_current(planned)) beds.insert(bed);
       // Runs that share a bed file but not its specification each make it again, at the same time.
-      const nlohmann::json spec = run::bed_specification(*planned);
+      const nlohmann::json spec = run::bed_specification(planned);
       const auto [first, added] = bed_spec.emplace(bed, std::make_pair(run.name, spec));
       if (!added && first->second.second != spec)
         spdlog::warn(

@@ -119,7 +119,7 @@ int compare_on_slurm(const sweep::Sweep& s, const fs::path& out, const Args& arg
       invalid = true;
     }
   const sweep::SlurmPlan plan = sweep::plan_slurm(s, o);
-  for (const auto& r : plan.refused) spdlog::error("compare: refused: {}; move the folder away or rename the run", r);
+  for (const auto& r : plan.refused) spdlog::error("compare: refused: {}", r);
   spdlog::info("compare: {} runs in {}: {} to submit, {} finished, {} still queued{}{}", s.runs.size(), out.string(),
                plan.tasks.size(), plan.skipped.size(), plan.queued.size(), plan.queued.empty() ? "" : ": ",
                join(plan.queued));
