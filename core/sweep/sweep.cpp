@@ -62,7 +62,7 @@ class Reader {
   Sweep read(const ojson& doc) {
     Sweep s;
     s.file = file_;
-    keys(doc, "", {"name", "description", "overlays", "set", "groups", "figures"});
+    keys(doc, "", {"name", "description", "overlays", "set", "groups", "figures", "accuracy"});
     s.name = file_.stem().string();
     if (doc.contains("name")) {
       if (auto n = name_value(doc.at("name"), "/name")) s.name = *n;
@@ -86,6 +86,8 @@ class Reader {
         group(doc.at("groups")[g], child("/groups", g), g, common, common_overlays, s);
     }
     if (doc.contains("figures")) figures(doc.at("figures"), s);
+    if (doc.contains("accuracy")) accuracy(doc.at("accuracy"), s.accuracy);
+    references(s);
     errors_.throw_if_any();
     return s;
   }
@@ -197,8 +199,29 @@ class Reader {
 
   void group(const ojson& g, const std::string& pointer, std::size_t index, const std::vector<std::string>& common,
              const std::vector<fs::path>& common_overlays, Sweep& s) {
-    if (!keys(g, pointer, {"name", "description", "overlays", "set", "cases", "sweep", "sets"})) return;
-    if (g.contains("name")) name_value(g.at("name"), child(pointer, "name"));
+    GroupInfo& info = s.groups.emplace_back();
+    if (!keys(g, pointer,
+              {"name", "description", "overlays", "set", "cases", "sweep", "sets", "reference", "compared_with"}))
+      return;
+    if (g.contains("name")) {
+      if (auto n = name_value(g.at("name"), child(pointer, "name"))) info.name = *n;
+    }
+    if (g.contains("reference")) {
+      if (g.at("reference").is_boolean())
+        info.reference = g.at("reference").get<bool>();
+      else
+        error(child(pointer, "reference"), "expected true or false, got " + type_name(g.at("reference")));
+      if (info.reference && info.name.empty())
+        error(pointer, "a reference group needs a 'name' (other groups name it in 'compared_with')");
+    }
+    if (g.contains("compared_with")) {
+      if (g.at("compared_with").is_string())
+        info.compared_with = g.at("compared_with").get<std::string>();
+      else
+        error(child(pointer, "compared_with"),
+              "expected a reference group's name, got " + type_name(g.at("compared_with")));
+      if (info.reference) error(pointer, "a reference group is not compared with another; drop 'compared_with'");
+    }
     if (g.contains("description") && !g.at("description").is_string())
       error(child(pointer, "description"), "expected a string, got " + type_name(g.at("description")));
     std::vector<std::string> base = common;
@@ -337,6 +360,50 @@ class Reader {
     return ok ? product : std::vector<std::pair<std::string, std::vector<std::string>>>{};
   }
 
+  // Every "compared_with" names a reference group, and every reference group has runs of its own.
+  void references(const Sweep& s) {
+    std::vector<std::string> reference_names;
+    for (const GroupInfo& g : s.groups)
+      if (g.reference) reference_names.push_back(g.name);
+    for (std::size_t i = 0; i < s.groups.size(); ++i) {
+      const GroupInfo& g = s.groups[i];
+      if (g.reference) {
+        const bool has_runs =
+            std::any_of(s.runs.begin(), s.runs.end(), [&](const PlannedRun& r) { return r.group == i; });
+        if (!has_runs)
+          error(child("/groups", i), "reference group '" + g.name + "' has no run of its own (each of its runs " +
+                                         "repeats a run of an earlier group); give it cases or seeds of its own");
+      }
+      if (g.compared_with.empty() || g.reference) continue;
+      if (std::find(reference_names.begin(), reference_names.end(), g.compared_with) != reference_names.end()) continue;
+      const std::string guess = closest_match(g.compared_with, reference_names);
+      error(child(child("/groups", i), "compared_with"),
+            "'" + g.compared_with + "' names no reference group" +
+                (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; reference groups: " +
+                (reference_names.empty() ? std::string("none (mark one with \"reference\": true)")
+                                         : join(reference_names)));
+    }
+  }
+
+  void accuracy(const ojson& v, AccuracySettings& a) {
+    if (!keys(v, "/accuracy",
+              {"window_from_s", "frequency_min_window_s", "void_fraction_z_max_m", "void_fraction_bin_width"}))
+      return;
+    const auto take = [&](const char* key, double& target, bool zero_allowed) {
+      if (!v.contains(key)) return;
+      const std::string at = child("/accuracy", key);
+      const std::size_t before = errors_.size();
+      positive(v.at(key), at, zero_allowed);
+      if (errors_.size() == before) target = v.at(key).get<double>();
+    };
+    take("window_from_s", a.window_from_s, true);
+    take("frequency_min_window_s", a.frequency_min_window_s, false);
+    take("void_fraction_z_max_m", a.void_fraction_z_max_m, false);
+    take("void_fraction_bin_width", a.void_fraction_bin_width, false);
+    if (a.void_fraction_bin_width > 1.0)
+      error("/accuracy/void_fraction_bin_width", "must be at most 1 (a void fraction lies in [0, 1])");
+  }
+
   void add_run(PlannedRun r, Sweep& s) {
     for (const auto& other : s.runs) {
       if (other.name != r.name) continue;
@@ -455,6 +522,10 @@ class Reader {
 };
 
 }  // namespace
+
+bool Sweep::has_reference() const {
+  return std::any_of(groups.begin(), groups.end(), [](const GroupInfo& g) { return g.reference; });
+}
 
 const std::vector<std::string>& figure_kinds() {
   static const std::vector<std::string> kinds{"mixing_entropy", "t95", "void_fraction", "side_view"};

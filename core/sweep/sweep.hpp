@@ -15,6 +15,11 @@
 //     "figures": {"fig3": {"kind": "mixing_entropy", "cases": ["ar1", "ar4_mp"], "u_over_umf": [1.6, 2.9]}}
 //   }
 //
+// The error budget (docs/accuracy.md): a group with "reference": true holds the seed runs of the
+// reference settings; every other run is compared with the reference runs of the same case and
+// U/U_mf, or with the group that its group names in "compared_with". "accuracy": {...} at the top
+// sets the observables' window (AccuracySettings).
+//
 // Groups and case entries ({"file", "overlays", "set"}) may name "overlays" too. A run's case is
 // its case file and extends chain, then the overlays (the sweep's, the group's, the case's), then
 // the overrides, later ones winning: the sweep's "set", the group's "set", the case's "set", then
@@ -38,6 +43,21 @@ struct PlannedRun {
   std::string where;                            //!< "<sweep file>: /groups/0", for messages
 };
 
+//! A group of a sweep file, as far as the error budget needs it.
+struct GroupInfo {
+  std::string name;           //!< "name", or "" if it has none
+  bool reference = false;     //!< "reference": true: its runs are seeds of the reference settings
+  std::string compared_with;  //!< "compared_with": a reference group's name, or "" (match by case and U/U_mf)
+};
+
+//! "accuracy": how the observables are taken (docs/accuracy.md).
+struct AccuracySettings {
+  double window_from_s = 1.0;           //!< statistics over [window_from_s, end]: after the start-up
+  double frequency_min_window_s = 3.0;  //!< no dominant frequency from a shorter window
+  double void_fraction_z_max_m = 0.3;   //!< the cells below this height (the paper's Fig. 7)
+  double void_fraction_bin_width = 0.05;
+};
+
 //! A loaded and validated sweep file.
 struct Sweep {
   std::filesystem::path file;
@@ -46,12 +66,17 @@ struct Sweep {
   std::vector<std::string> case_names;                //!< in order of first appearance
   std::vector<PlannedRun> runs;                       //!< in file order; identical duplicates appear once
   nlohmann::json figures = nlohmann::json::object();  //!< name -> validated specification
+  std::vector<GroupInfo> groups;                      //!< in file order (PlannedRun::group indexes it)
+  AccuracySettings accuracy;
+
+  //! True if some group is a reference group (compare then writes accuracy.json and accuracy.md).
+  bool has_reference() const;
 };
 
 //! Reads and validates a sweep file. Throws InputError with every problem (file missing, JSON
 //! syntax with line and column, unknown keys with a did-you-mean, wrong types, case files that do
 //! not exist, pointers that are not JSON pointers, duplicate run names, figures that name unknown
-//! cases or runs).
+//! cases or runs, a "compared_with" that names no reference group, a reference group without runs).
 Sweep load_sweep(const std::filesystem::path& file);
 
 //! A name made folder-safe: each run of characters outside [A-Za-z0-9._-] becomes one '-', or

@@ -833,3 +833,103 @@ TEST_CASE("compare: overlays of the sweep, the group and the case apply in order
   CHECK(resume.rc == 2);
   CHECK_THAT(resume.err, Catch::Contains("fluidbed run --resume: takes only the results folder"));
 }
+
+// ------------------------------------------------------------------------------ error budget
+
+namespace {
+
+// Mean of a series over [from, end], read here independently of sweep/accuracy.cpp.
+double window_mean(const fs::path& run, const std::string& name, double from) {
+  const h5::File f = h5::File::open(run / "results.h5");
+  const auto t = f.open_dataset("series/time").read<double>();
+  const auto v = f.open_dataset("series/" + name).read<double>();
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= from) {
+      sum += v[k];
+      ++n;
+    }
+  return sum / n;
+}
+
+}  // namespace
+
+TEST_CASE("compare: a reference group of seeds gives the noise floor, and each other run its deviations") {
+  const fs::path dir = folder("accuracy");
+  write_tiny_case(dir, 0.03);
+  // Each seed its own bed (as the study's beds/<shape>.seed<seed>.h5): /seed changes only the bed.
+  write(dir / "sweep.json", R"({"name": "acc", "accuracy": {"window_from_s": 0.01},
+    "set": {"/particles/initial/file": "bed{seed}.h5"},
+    "groups": [
+      {"name": "seeds", "reference": true, "cases": {"tiny": "tiny.json"},
+       "sets": {"s1": {"/seed": 1}, "s2": {"/seed": 2}, "s3": {"/seed": 3}}},
+      {"name": "knob", "cases": {"tiny": "tiny.json"}, "sweep": {"/contact/restitution": [0.9]}},
+      {"name": "lonely", "cases": {"other": {"file": "tiny.json", "set": {"/contact/friction": 0.2}}}}
+    ]})");
+  const Result r = run_fluidbed({"compare", "sweep.json", "--jobs", "2", "--threads", "1", "--no-plots"}, dir);
+  INFO(r.err);
+  REQUIRE(r.rc == 0);
+  const fs::path out = dir / "runs" / "acc";
+  const json a = read_json(out / "accuracy.json");
+  REQUIRE(a["references"].size() == 1);
+  const json& ref = a["references"][0];
+  CHECK(ref["group"] == "seeds");
+  CHECK(ref["seeds"].size() == 3);
+
+  // The noise floor of the mean bed height, from the three seeds' series.
+  std::vector<double> h;
+  for (const char* s : {"tiny_s1", "tiny_s2", "tiny_s3"})
+    h.push_back(window_mean(out / "runs" / s, "bed_height", 0.01));
+  const double mean = (h[0] + h[1] + h[2]) / 3.0;
+  double ss = 0.0;
+  for (double x : h) ss += (x - mean) * (x - mean);
+  const double s = std::sqrt(ss / 2.0), noise = 2.0 * s * std::sqrt(1.0 + 1.0 / 3.0);
+  const json& floor = ref["observables"]["bed_height_mean_m"];
+  CHECK(floor["reference_mean"].get<double>() == Approx(mean).epsilon(1e-12));
+  CHECK(floor["reference_std"].get<double>() == Approx(s).epsilon(1e-9));
+  CHECK(floor["noise"].get<double>() == Approx(noise).epsilon(1e-9));
+  CHECK(ref["observables"].contains("particle_speed_mean_m_s"));
+  CHECK_FALSE(ref["observables"].contains("pressure_drop_mean_pa"));       // DEM-only: no fluid
+  CHECK_FALSE(ref["observables"].contains("axis_vertical_abs_cos_mean"));  // spheres
+
+  // The knob run: its knobs, its deviation in noise units, and within exactly when |dev| <= 1.
+  REQUIRE(a["runs"].size() == 2);
+  const json& knob = a["runs"][0];
+  CHECK(knob["run"] == "tiny_0.9");
+  CHECK(knob["reference"] == "seeds");
+  CHECK(knob["knobs"] == json::array({"/contact/restitution=0.9"}));
+  const double hk = window_mean(out / "runs" / "tiny_0.9", "bed_height", 0.01);
+  const json& dev = knob["observables"]["bed_height_mean_m"];
+  CHECK(dev["value"].get<double>() == Approx(hk).epsilon(1e-12));
+  CHECK(dev["deviation"].get<double>() == Approx((hk - mean) / noise).epsilon(1e-9));
+  CHECK(dev["within_noise"] == (std::fabs((hk - mean) / noise) <= 1.0));
+  CHECK(knob["speed_up"].is_number());
+  double worst = 0.0;
+  for (const auto& [name, o] : knob["observables"].items())
+    if (o["deviation"].is_number()) worst = std::max(worst, std::fabs(o["deviation"].get<double>()));
+  CHECK(knob["worst_deviation"].get<double>() == Approx(worst));
+  // Distances are judged against each seed's distance to the mean of the other two.
+  CHECK(knob["observables"]["mixing_entropy_curve_largest_difference"]["reference_n"] == 3);
+
+  // A case without seeds is listed, not compared.
+  CHECK(a["runs"][1]["run"] == "other");
+  CHECK(a["runs"][1]["reference"].is_null());
+  const std::string md = read_text_file(out / "accuracy.md");
+  CHECK_THAT(md, Catch::Contains("| tiny_0.9 | `/contact/restitution=0.9` | seeds |"));
+
+  // Bad input: a "compared_with" that names no reference group, a reference group without a name.
+  write(dir / "bad.json", R"({"groups": [
+      {"name": "seeds", "reference": true, "cases": {"tiny": "tiny.json"}, "sets": {"s1": {"/seed": 1}}},
+      {"compared_with": "seed", "cases": {"tiny": "tiny.json"}, "sweep": {"/contact/restitution": [0.9]}}]})");
+  const Result bad = run_fluidbed({"compare", "bad.json", "--dry-run"}, dir);
+  CHECK(bad.rc == 2);
+  CHECK_THAT(bad.err, Catch::Contains("bad.json: /groups/1/compared_with: 'seed' names no reference group "
+                                      "(did you mean 'seeds'?); reference groups: seeds"));
+  write(dir / "bad2.json", R"({"groups": [{"reference": true, "cases": {"tiny": "tiny.json"}},
+      {"name": "x", "reference": "yes", "cases": {"tiny": "tiny.json"}}]})");
+  const Result bad2 = run_fluidbed({"compare", "bad2.json", "--dry-run"}, dir);
+  CHECK(bad2.rc == 2);
+  CHECK_THAT(bad2.err, Catch::Contains("bad2.json: /groups/0: a reference group needs a 'name'"));
+  CHECK_THAT(bad2.err, Catch::Contains("bad2.json: /groups/1/reference: expected true or false, got a string"));
+}

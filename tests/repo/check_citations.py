@@ -30,7 +30,7 @@ import sys
 # Files that fluidbed writes (results folders, sweep folders, caches), cited by name in the docs.
 OUTPUT_NAMES = {
     "summary.json", "manifest.json", "case.json", "compare.json", "table.md", "sweep.json",
-    "bed.json", "window.json", "settle.json", "progress.json",
+    "bed.json", "window.json", "settle.json", "progress.json", "accuracy.json", "accuracy.md",
 }
 
 # "shared/" as a folder name (not "std::shared_ptr", not "shared_lib/"), split so that this file

@@ -2,7 +2,8 @@
 //                   [--run NAME]... [--beds] [--backend local|slurm ...]`   (docs/design.md §4)
 // Runs the runs of a sweep file (docs/study.md) as separate `fluidbed run` processes, J at a time,
 // skipping finished ones and resuming unfinished ones; writes the table (OUT/table.{csv,md},
-// OUT/compare.json) and the plots (OUT/plots/, tools/plots/plot_sweep.py with /usr/bin/python3),
+// OUT/compare.json), the error budget where the sweep has a reference group (OUT/accuracy.{json,md},
+// sweep/accuracy.hpp), and the plots (OUT/plots/, tools/plots/plot_sweep.py with /usr/bin/python3),
 // and prints the Markdown table on stdout. --report runs nothing: the table and plots of what the
 // folders hold now (a sweep in progress, or one stopped to be resumed later). Exit status: 0 every run finished, 1 some did not (the
 // table says which and why), 2 a bad sweep file or usage, 3 stopped by SIGINT, SIGTERM or SIGUSR1
@@ -22,6 +23,7 @@
 #include "common/build_info.hpp"
 #include "common/errors.hpp"
 #include "common/log.hpp"
+#include "sweep/accuracy.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/slurm.hpp"
 #include "sweep/sweep.hpp"
@@ -266,6 +268,10 @@ int cmd_compare(const Tokens& tokens) {
              : sweep::run_sweep(s, options);
   const auto rows = sweep::table_rows(s, out, outcomes);
   sweep::write_tables(s, out, rows);
+  if (s.has_reference()) {
+    sweep::write_accuracy(s, out, rows);
+    spdlog::info("compare: error budget: {}", (out / "accuracy.md").string());
+  }
   std::size_t finished = 0;
   for (const auto& row : rows) finished += row["status"] == "finished";
   spdlog::info("compare: {} of {} runs finished; table: {}", finished, rows.size(), (out / "table.md").string());

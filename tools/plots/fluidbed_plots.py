@@ -463,3 +463,36 @@ def _ordered(values):
         if v not in out:
             out.append(v)
     return out
+
+
+def pareto_figure(accuracy, path, title=None):
+    """Speed-up against the worst deviation in noise units, one point per compared run of an
+    accuracy.json (fluidbed compare with a reference group, docs/accuracy.md), one marker per
+    reference; the band |deviation| <= 1 is within the noise. Returns the path, or None when no run
+    has both numbers."""
+    import matplotlib.pyplot as plt
+    points = [r for r in accuracy.get("runs", [])
+              if isinstance(r.get("speed_up"), (int, float)) and isinstance(r.get("worst_deviation"), (int, float))]
+    if not points:
+        print("pareto: no compared run has a speed-up and a deviation yet; %s not made" % path, file=sys.stderr)
+        return None
+    fig, ax = plt.subplots(figsize=(7.0, 4.8))
+    ax.axhspan(0.0, 1.0, color="0.9", zorder=0, label="within the noise")
+    markers = "osD^v<>pX*"
+    refs = sorted({r["reference"] for r in points})
+    for i, ref in enumerate(refs):
+        chosen = [r for r in points if r["reference"] == ref]
+        ax.scatter([r["speed_up"] for r in chosen], [r["worst_deviation"] for r in chosen],
+                   marker=markers[i % len(markers)], label=ref, zorder=3)
+        for r in chosen:
+            knobs = ", ".join(r.get("knobs", [])) or r["run"]
+            ax.annotate(knobs if len(knobs) <= 40 else r["run"], (r["speed_up"], r["worst_deviation"]),
+                        fontsize=6, xytext=(3, 3), textcoords="offset points")
+    ax.axvline(1.0, color="0.5", lw=0.8)
+    ax.set_xlabel("speed-up over the reference (wall time per simulated second)")
+    ax.set_ylabel("worst |deviation| [noise units]")
+    ax.set_ylim(bottom=0.0)
+    ax.set_title(title or "Run time against error")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)

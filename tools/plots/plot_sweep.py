@@ -6,6 +6,7 @@
   void_fraction.png       void-fraction histograms of the cells below z = 0.3 m (Fig. 7; runs with a fluid)
   side_views/<run>.png    side views coloured by initial layer at six instants (Figs. 5, 6)
   <name>.png              each figure of the sweep file's "figures" (e.g. Figs. 3, 7, 8, 9)
+  accuracy_pareto.png     speed-up against the worst deviation in noise units (OUT/accuracy.json, docs/accuracy.md)
 
 Usage: /usr/bin/python3 tools/plots/plot_sweep.py OUT   (fluidbed compare runs it after the table)
 Runs without results.h5 (not started, or failed before the first snapshot) are left out.
@@ -59,6 +60,11 @@ def main():
     fp.void_fraction_figure(runs, os.path.join(plots, "void_fraction.png"))
     for r in runs:
         fp.side_view_figure([r], os.path.join(plots, "side_views", r.name + ".png"))
+    accuracy = os.path.join(args.out, "accuracy.json")
+    if os.path.isfile(accuracy):
+        with open(accuracy) as f:
+            fp.pareto_figure(json.load(f), os.path.join(plots, "accuracy_pareto.png"),
+                             title="%s: run time against error" % title)
     for name, spec in doc.get("figures", {}).items():
         chosen = select(runs, spec)
         path = os.path.join(plots, name + ".png")
