@@ -478,6 +478,21 @@ void fill_default_from(json& value, const ojson& node, json& root) {
   }
 }
 
+//! Keys with a plain default that `value` lacks, filled in (below objects that exist); their pointers into `filled`.
+void fill_absent_defaults(json& value, const ojson& node, const std::string& pointer,
+                          std::vector<std::string>& filled) {
+  if (!value.is_object() || !node.contains("properties")) return;
+  for (const auto& [key, sub] : node.at("properties").items()) {
+    const std::string at = pointer + "/" + key;
+    if (value.contains(key)) {
+      fill_absent_defaults(value[key], sub, at, filled);
+    } else if (sub.contains("default") && !sub.at("default").is_object()) {
+      value[key] = json::parse(sub.at("default").dump());
+      filled.push_back(at);
+    }
+  }
+}
+
 // --- loading the extends chain ----------------------------------------------------------------------
 
 struct Layer {
@@ -554,6 +569,36 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       if (auto x = num(p); x && *x < *dem)
         errors.add(v.where(p) + ": " + shortest_text(*x) + " s is shorter than one DEM step (" + shortest_text(*dem) +
                    " s)");
+  }
+  // The explicit viscous stress (docs/numerics.md §1.2) is stable for plain diffusion of the worst
+  // mode while nu dt [(4/3)/h_a^2 + sum_b!=a 1/h_b^2] <= 1/2 (von Neumann; 4/3 from the normal
+  // stress of the compressible form): beyond, the gas velocity grows each step and the CFL guard
+  // only sees the symptom.
+  if (auto mu = num("/fluid/viscosity"), rho = num("/fluid/density"), cfd = num("/time/cfd_step");
+      mu && rho && cfd && *mu > 0 && *rho > 0 && *cfd > 0 && c.contains("fluid") && c["fluid"].contains("cells") &&
+      c["fluid"]["cells"].is_array() && c["fluid"]["cells"].size() == 3 && c.contains("domain") &&
+      c["domain"].contains("size") && c["domain"]["size"].is_array() && c["domain"]["size"].size() == 3) {
+    double inv_h2[3];
+    bool ok = true;
+    for (int a = 0; a < 3; ++a) {
+      const auto& n = c["fluid"]["cells"][a];
+      const auto& L = c["domain"]["size"][a];
+      ok = ok && n.is_number_integer() && n.get<std::int64_t>() > 0 && L.is_number() && L.get<double>() > 0;
+      if (ok) inv_h2[a] = std::pow(n.get<double>() / L.get<double>(), 2);
+    }
+    if (ok) {
+      double worst = 0.0;
+      for (int a = 0; a < 3; ++a)
+        worst = std::max(worst, (4.0 / 3.0) * inv_h2[a] + inv_h2[(a + 1) % 3] + inv_h2[(a + 2) % 3]);
+      const double number = *mu / *rho * *cfd * worst;
+      if (number > 0.5)
+        errors.add(v.where("/fluid/viscosity") +
+                   ": the explicit viscous stress is unstable: viscous number nu dt "
+                   "[(4/3)/h^2 + ...] = " +
+                   shortest_text(number) + " > 1/2 (nu = " + shortest_text(*mu / *rho) +
+                   " m^2/s, dt = " + shortest_text(*cfd) + " s); lower /fluid/viscosity or /time/cfd_step (below " +
+                   shortest_text(0.5 / (*mu / *rho * worst)) + " s), or use fewer /fluid/cells");
+    }
   }
   // The inlet schedule: finite times from 0, strictly increasing; fractions of U0 >= 0.
   const json::json_pointer schedule_p("/fluid/inlet/schedule");
@@ -870,5 +915,11 @@ Case validated_case(json merged, const fs::path& file, Provenance prov, std::vec
 }
 
 }  // namespace
+
+std::vector<std::string> add_defaults_of_new_keys(json& merged) {
+  std::vector<std::string> filled;
+  fill_absent_defaults(merged, case_schema(), "", filled);
+  return filled;
+}
 
 }  // namespace fluidbed

@@ -91,6 +91,11 @@ std::string case_reference_markdown();
 //! object keys are errors too ("<name>: <pointer>: duplicate key 'k'").
 nlohmann::json parse_json_text(const std::string& text, const std::string& name);
 
+//! A stored merged case (a results folder's case.json) completed with the defaults of keys that a
+//! later schema added (e.g. /contact/max_overlap), so that a run started by an earlier build
+//! resumes; returns the pointers filled. Absent objects stay absent (a DEM-only case gets no fluid).
+std::vector<std::string> add_defaults_of_new_keys(nlohmann::json& merged);
+
 //! RFC 7386 merge patch of `patch` onto `target` (null in the patch removes the key).
 void merge_patch(nlohmann::json& target, const nlohmann::json& patch);
 

@@ -271,6 +271,15 @@ SettleResult settle(const Parameters& params, const BedSpec& spec, ParticleStore
     r.max_speed = until_rest ? interval_max : engine.max_speed();
     r.ke_per_particle = engine.kinetic_energy() / static_cast<double>(s.size());
     r.contacts_per_particle = engine.statistics().contacts_per_particle;
+    // The overlap monitor (docs/stability.md): contacts this soft do not carry the bed; it would
+    // sink through the floor and the run could only refuse its particles as outside the column.
+    const double deepest = engine.statistics().deepest_overlap / s.shape.diameter;
+    if (deepest > params.contact.max_overlap)
+      throw RunError("bed: settling: largest overlap " + printf_g(100.0 * deepest, 3) + " % of d at t = " +
+                     printf_g(r.time, 4) + " s (particle " + std::to_string(engine.statistics().deepest_overlap_id) +
+                     "): contacts too soft to carry the bed; raise /contact/normal_stiffness (and lower "
+                     "/time/dem_step to keep 10 steps per contact); the limit is /contact/max_overlap = " +
+                     printf_g(params.contact.max_overlap));
     if (r.time >= next_log - 1e-12) {
       spdlog::info(
           "bed: settling t = {:.2f} s, max |v| = {:.3g} m/s, kinetic energy {:.3g} J per particle, {:.2f} contacts per "

@@ -189,7 +189,7 @@ struct LidTally {
 template <bool Rod, RollingModel Rolling, bool Update>
 FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row, std::int32_t last_row,
                                         const ParticleRefs& p, Vec3* F, Vec3* T, std::int64_t& wall_contacts,
-                                        std::int64_t& large, LidTally& lid) {
+                                        std::int64_t& large, LidTally& lid, DeepestContact& deepest) {
   const double R = e.scene.radius, a = e.scene.half_segment, dt = e.params.dt;
   const bool limit = e.params.contact.limit_normal_force;
   const ContactLaw& wl = e.laws.wall;
@@ -219,6 +219,7 @@ FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row,
       wtouching[k] = 1;
       ++wall_contacts;
       large += delta > R;
+      deepest.offer(delta, i);
       const Vec3 nn = -pl.normal;
       const Vec3 arm = offset + dist * nn;  // to the contact point on the wall plane
       const Vec3 vrel = v[i] + cross(w[i], arm);
@@ -241,7 +242,7 @@ FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row,
 //! (deterministic), then the walls of these rows.
 template <bool Rod, RollingModel Rolling, bool Update>
 void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_t& wall_contacts, std::int64_t& large,
-                     LidTally& lid) {
+                     LidTally& lid, DeepestContact& deepest) {
   ParticleStore& s = e.store;
   const ParticleRefs p{s.position.data(), s.velocity.data(), s.omega.data(), Rod ? s.axis.data() : nullptr};
   Vec3* F = s.force.data();
@@ -280,6 +281,8 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
   Vec3 no_roll;
 
   reset_forces(F, T, weight, begin, end);
+  double closest_r2 = contact2;  // spheres: the closest touching pair, its overlap taken once at the end
+  std::int32_t closest_row = -1;
   std::int32_t row = begin;
   while (row < end) {
     // 1. gather the touching pairs of as many rows as fit
@@ -299,6 +302,7 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
             continue;
           }
           large += r2 < large2;
+          if (r2 < closest_r2) closest_r2 = r2, closest_row = i;  // the deepest sphere pair: 2R - sqrt(r2)
           ba.put(n, r);
           bv.put(n, vi - v[j]);
           bw.put(n, wi + w[j]);
@@ -341,6 +345,7 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
           }
           const double delta = 2.0 * R - dist;
           large += delta > R;
+          deepest.offer(delta, i);
           const Vec3 arm_i = cp.s * ui + (R - 0.5 * delta) * nn, arm_j = arm_i - r;
           ba.put(n, nn);
           bdelta[n] = delta;
@@ -363,8 +368,9 @@ void forces_of_range(Engine::Impl& e, int c, std::int64_t& contacts, std::int64_
     scatter_batch<Rolling, Update>(b, n, l, F, T, end, deferred);
     contacts += n;
     // 4. walls of these rows
-    wall_contacts_of_rows<Rod, Rolling, Update>(e, first_row, row, p, F, T, wall_contacts, large, lid);
+    wall_contacts_of_rows<Rod, Rolling, Update>(e, first_row, row, p, F, T, wall_contacts, large, lid, deepest);
   }
+  if (closest_row >= 0) deepest.offer(2.0 * R - std::sqrt(closest_r2), closest_row);
 }
 
 //! Contributions to particles of later ranges, in a fixed order (range of origin, then loop order).
@@ -392,6 +398,12 @@ void count_contacts(Engine::Impl& e, bool update) {
     contacts += e.forces.contacts[c];
     wall_contacts += e.forces.wall_contacts[c];
     e.stats.large_overlaps += e.forces.large[c];
+    const DeepestContact& d = e.forces.deepest[c];
+    if (d.row >= 0 && d.overlap > e.stats.deepest_overlap) {  // range order: deterministic for a thread count
+      e.stats.deepest_overlap = d.overlap;
+      e.stats.deepest_overlap_id = e.store.id[static_cast<std::size_t>(d.row)];
+      e.stats.deepest_overlap_step = e.step;
+    }
   }
   e.stats.pair_contacts = contacts;
   e.stats.wall_contacts = wall_contacts;
@@ -422,7 +434,9 @@ void compute_forces(Engine::Impl& e) {
   for (int c = 0; c < threads; ++c) {
     std::int64_t contacts = 0, wall_contacts = 0, large = 0;
     LidTally lid;
-    forces_of_range<Rod, Rolling, Update>(e, c, contacts, wall_contacts, large, lid);
+    DeepestContact deepest;
+    forces_of_range<Rod, Rolling, Update>(e, c, contacts, wall_contacts, large, lid, deepest);
+    e.forces.deepest[c] = deepest;
     e.forces.contacts[c] = contacts;
     e.forces.wall_contacts[c] = wall_contacts;
     e.forces.large[c] = large;

@@ -61,6 +61,15 @@ struct ContactBatch {
   }
 };
 
+//! The deepest contact of a thread range in one evaluation: overlap [m] and the row (store index) of a particle of it.
+struct DeepestContact {
+  double overlap = 0.0;
+  std::int32_t row = -1;
+  void offer(double delta, std::int32_t i) noexcept {
+    if (delta > overlap) overlap = delta, row = i;
+  }
+};
+
 //! Per thread range: the batch, the contributions to later ranges and the counts of the last
 //! evaluation (summed in range order afterwards).
 struct ForceBuffers {
@@ -69,6 +78,7 @@ struct ForceBuffers {
   std::vector<std::int64_t> contacts, wall_contacts, large;
   std::vector<std::int64_t> lid_contacts, lid_starts;  //!< touching lid contacts, those that began this step
   std::vector<double> lid_force;                       //!< upward force on the lid [N]
+  std::vector<DeepestContact> deepest;
   void resize(int threads) {
     deferred.resize(threads);
     batches.resize(threads);
@@ -78,6 +88,7 @@ struct ForceBuffers {
     lid_contacts.assign(threads, 0);
     lid_starts.assign(threads, 0);
     lid_force.assign(threads, 0.0);
+    deepest.assign(threads, DeepestContact{});
   }
 };
 

@@ -129,6 +129,10 @@ void Engine::force_rebuild() {
 }
 
 const Statistics& Engine::statistics() const noexcept { return impl_->stats; }
+void Engine::reset_deepest_overlap() noexcept {
+  impl_->stats.deepest_overlap = 0.0;
+  impl_->stats.deepest_overlap_id = -1;
+}
 const Parameters& Engine::parameters() const noexcept { return impl_->params; }
 const ContactLaws& Engine::laws() const noexcept { return impl_->laws; }
 const std::vector<ContactTime>& Engine::contact_times() const noexcept { return impl_->times; }

@@ -42,6 +42,10 @@ struct Statistics {
   std::int64_t neighbour_pairs = 0;    //!< entries of the half list
   std::int64_t particles_outside = 0;  //!< centres outside the column after the last step
   std::int64_t large_overlaps = 0;     //!< contact evaluations with overlap > R so far (bad insertion)
+  // The deepest contact (pair or wall) since reset_deepest_overlap(), for the overlap monitor.
+  double deepest_overlap = 0;             //!< its overlap [m] (0: no contact)
+  std::int64_t deepest_overlap_id = -1;   //!< the id of a particle of it
+  std::int64_t deepest_overlap_step = 0;  //!< the step count when it was evaluated
   // The lid (closed top only; rods: per cap). Counts of the last evaluation, and totals since t = 0
   // that export_state / import_state carry, so a resumed run continues them.
   std::int64_t lid_contacts = 0;        //!< touching lid contacts at the last evaluation
@@ -92,6 +96,9 @@ class Engine {
   //! Advances `count` DEM steps. Throws RunError naming the step and the first offending particle
   //! id when the state becomes NaN or infinite.
   void step(std::int64_t count = 1);
+
+  //! Starts a new window of the deepest-overlap monitor (Statistics::deepest_overlap).
+  void reset_deepest_overlap() noexcept;
 
   //! Rebuilds the neighbour list now (sorts the store, carries histories over). The result depends
   //! only on the state, never on earlier rebuilds: call it at a checkpoint in both the continuous

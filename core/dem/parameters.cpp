@@ -45,6 +45,7 @@ Parameters Parameters::from_case(const Case& c) {
   k.rolling_model = rolling_model_of(c.string("/contact/rolling_model"));
   k.rolling_friction = c.number("/contact/rolling_friction");
   k.skin = c.number("/contact/skin");
+  k.max_overlap = c.number("/contact/max_overlap");
   k.limit_normal_force = c.flag("/contact/limit_normal_force");
   k.wall_restitution = c.number("/contact/wall/restitution");  // the schema defaults the wall to the particle values
   k.wall_friction = c.number("/contact/wall/friction");

@@ -28,6 +28,7 @@ struct ContactParameters {
   RollingModel rolling_model = RollingModel::epsd2;
   double rolling_friction = 0.46;   //!< mu_r, particle-particle [-]
   double skin = 0.001;              //!< neighbour-list skin [m]
+  double max_overlap = 0.25;        //!< overlap monitor: the largest overlap allowed, a fraction of d
   bool limit_normal_force = false;  //!< clamp F_n >= 0 (no dashpot attraction)
   double wall_restitution = 0.43;   //!< particle-wall overrides
   double wall_friction = 0.46;

@@ -89,21 +89,26 @@ void Series::truncate(std::size_t n) {
   for (auto& c : columns_) c.values.resize(n * c.width);
 }
 
-void Series::assign_rows(const Series& other) {
+std::vector<std::string> Series::assign_rows(const Series& other) {
   if (open_) throw RunError("series: assign_rows() during a sample");
-  if (other.columns_.size() != columns_.size())
-    throw InputError("series: " + std::to_string(other.columns_.size()) + " columns where " +
-                     std::to_string(columns_.size()) + " are expected");
+  for (const auto& o : other.columns_)
+    if (!has_column(o.name)) throw InputError("series: unexpected column '" + o.name + "'");
+  std::vector<std::string> missing;
   for (auto& c : columns_) {
     const auto it =
         std::find_if(other.columns_.begin(), other.columns_.end(), [&](const Column& o) { return o.name == c.name; });
-    if (it == other.columns_.end()) throw InputError("series: column '" + c.name + "' is missing");
+    if (it == other.columns_.end()) {  // a column added after the checkpoint's build: unknown before
+      c.values.assign(other.rows() * c.width, std::numeric_limits<double>::quiet_NaN());
+      missing.push_back(c.name);
+      continue;
+    }
     if (it->width != c.width || it->units != c.units)
       throw InputError("series: column '" + c.name + "' has width " + std::to_string(it->width) + " and units '" +
                        it->units + "', expected " + std::to_string(c.width) + " and '" + c.units + "'");
     c.values = it->values;
   }
   time_ = other.time_;
+  return missing;
 }
 
 void Series::write(h5::Group& group) const {

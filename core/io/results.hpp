@@ -111,9 +111,10 @@ class Series {
   const std::vector<double>& values(const std::string& name) const;
   //! Drops rows from `rows` on.
   void truncate(std::size_t rows);
-  //! Replaces the rows with those of `other`, which must have the same columns (names, units,
-  //! widths; any order), e.g. the series of a checkpoint. Throws InputError naming a mismatch.
-  void assign_rows(const Series& other);
+  //! Replaces the rows with those of `other` (any column order), e.g. the series of a checkpoint.
+  //! A column `other` lacks (added by a later build) gets NaN rows and is returned; a column it has
+  //! that this series lacks, or one of other units or width, is an InputError naming it.
+  std::vector<std::string> assign_rows(const Series& other);
 
   //! Writes `time` (units s) and every column into `group`; each dataset gets its units and note.
   void write(h5::Group& group) const;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <map>
 
@@ -219,6 +220,9 @@ class DemStepper {
   double kinetic_energy() const { return engine_ ? engine_->kinetic_energy() : 0.0; }
   double max_speed() const { return engine_ ? engine_->max_speed() : 0.0; }
   const dem::Statistics& statistics() const { return engine_ ? engine_->statistics() : empty_; }
+  void reset_deepest_overlap() {
+    if (engine_) engine_->reset_deepest_overlap();
+  }
   std::string describe() const { return engine_ ? engine_->describe() : "dem: no particles (an empty column)"; }
   dem::ContactState export_state() const {
     if (engine_) return engine_->export_state();
@@ -253,6 +257,8 @@ class Simulation {
         stage_time_(stages_.size(), 0.0),
         params_(make_params(c, threads)),
         dem_(params_, store_),
+        overlap_limit_(params_.contact.max_overlap),
+        diameter_(store_.shape.diameter),
         session_start_(Clock::now()) {
     // A settled bed continues with its contact histories, without re-loading the springs.
     if (settled) dem_.import_state(*settled);
@@ -264,7 +270,9 @@ class Simulation {
     wall_before_ = cp.timing.value("wall_time_s", 0.0);
     before_ = StageClock::from_json(cp.timing.value("stage_wall_time_s", nlohmann::json::object()));
     io::Series series = out_.series();  // declared columns, no rows
-    series.assign_rows(cp.series);
+    for (const auto& column : series.assign_rows(cp.series))
+      spdlog::info("resume: the checkpoint predates the series column {}; NaN before t = {} s", column,
+                   printf_g(cp.time));
     out_.restore(cp.particle_times, cp.fluid_times, std::move(series));
     resumes_ = cp.timing.value("resumes", 0) + 1;
     start_step_ = cp.step;
@@ -283,6 +291,8 @@ class Simulation {
     s.add_column("bed_height", "m");
     s.add_column("particles_outside", "1");
     s.add_column("coordination_number", "1");
+    s.add_column("max_overlap_over_d", "1", 1,
+                 "deepest contact (pair or wall) of the last DEM step over the particle diameter");
     if (params_.closed_top) {  // the lid's columns exist only with a closed top (open: the earlier layout)
       s.add_column("lid_contacts", "1", 1, "touching lid contacts at the sample (rods: per cap)");
       s.add_column("lid_force", "N", 1, "upward force of the particles on the lid at the sample");
@@ -436,12 +446,35 @@ class Simulation {
 
   static std::int64_t next_multiple(std::int64_t step, std::int64_t every) { return (step / every + 1) * every; }
 
-  //! `count` DEM steps, the last one on its own, to see whether it rebuilt the neighbour list.
+  //! `count` DEM steps, the last one on its own, to see whether it rebuilt the neighbour list; the
+  //! overlap monitor sees every step, and the series the deepest contact of the last one.
   void step_dem(std::int64_t count) {
     dem_.step(count - 1);
+    watch_overlap();
+    dem_.reset_deepest_overlap();
     const std::int64_t before = dem_.rebuilds();
     dem_.step(1);
     rebuilt_last_step_ = dem_.rebuilds() != before;
+    watch_overlap();
+  }
+
+  //! The overlap monitor (docs/stability.md): the deepest contact of the session, and a run error
+  //! naming the cause before the contacts let particles pass through each other (the CFL or NaN
+  //! guards would only see the symptom, later).
+  void watch_overlap() {
+    const dem::Statistics& st = dem_.statistics();
+    const double ratio = st.deepest_overlap / diameter_;
+    if (st.deepest_overlap_id >= 0 && ratio > deepest_.ratio)
+      deepest_ = {ratio, st.deepest_overlap_id, static_cast<double>(st.deepest_overlap_step) * schedule_.dt};
+    if (!(ratio > overlap_limit_)) return;
+    const double t = static_cast<double>(st.deepest_overlap_step) * schedule_.dt;
+    std::string remedy = "raise /contact/normal_stiffness (and lower /time/dem_step to keep 10 steps per contact)";
+    remedy += stages_.empty() ? " or lower the impact speeds (gravity, initial velocities)"
+                              : " or lower /fluid/inlet/u_over_umf";
+    throw RunError("largest overlap " + printf_g(100.0 * ratio, 3) + " % of d at t = " + printf_g(t, 6) +
+                   " s (particle " + std::to_string(st.deepest_overlap_id) +
+                   "): contacts too soft for these impacts; " + remedy +
+                   "; the limit is /contact/max_overlap = " + printf_g(overlap_limit_));
   }
 
   //! Whether a checkpoint at this step boundary keeps the run bit-identical to an uninterrupted
@@ -525,6 +558,7 @@ class Simulation {
     s.set("bed_height", analysis::bed_height(store_.position));
     s.set("particles_outside", static_cast<double>(count_outside()));
     s.set("coordination_number", dem_.statistics().contacts_per_particle);
+    s.set("max_overlap_over_d", dem_.statistics().deepest_overlap / diameter_);
     if (params_.closed_top) {
       const dem::Statistics& st = dem_.statistics();
       s.set("lid_contacts", static_cast<double>(st.lid_contacts));
@@ -664,6 +698,9 @@ class Simulation {
     s["resumes"] = resumes_;
     s["dem_rebuilds_this_session"] = dem_.statistics().rebuilds;
     s["large_overlaps_this_session"] = dem_.statistics().large_overlaps;
+    s["max_overlap_over_d_this_session"] = deepest_.ratio;
+    s["max_overlap_this_session_at_s"] = deepest_.id >= 0 ? nlohmann::json(deepest_.time) : nlohmann::json(nullptr);
+    s["max_overlap_this_session_particle"] = deepest_.id >= 0 ? nlohmann::json(deepest_.id) : nlohmann::json(nullptr);
     for (const auto& stage : stages_) s.update(stage->summary());
     return s;
   }
@@ -689,6 +726,13 @@ class Simulation {
   std::vector<double> stage_time_;  // wall time of each coupling stage, this session
   dem::Parameters params_;
   DemStepper dem_;
+  double overlap_limit_;  // /contact/max_overlap, a fraction of the diameter
+  double diameter_;       // [m]
+  struct {
+    double ratio = 0.0;  // the deepest overlap of this session over d
+    std::int64_t id = -1;
+    double time = 0.0;  // [s]
+  } deepest_;
   Clock::time_point session_start_;
   double wall_before_ = 0.0;
   StageClock before_, stage_;
@@ -795,6 +839,43 @@ void check_below_lid(const Case& c, const ParticleStore& store) {
                    " particles reach above it); start every particle below the lid, or set /domain/top to \"open\"");
 }
 
+// The memory a run needs, estimated from what it allocates per particle and per cell: a run of
+// the paper's 32,500 spheres on 7,000 cells peaks at about 80 MB resident (2.5 KiB per particle
+// with neighbour lists, histories, snapshot buffers and closure arrays); rods keep more
+// neighbours. With margin: 3.5 KiB per sphere, 6 KiB per rod, 1 KiB per cell, 64 MiB besides. A
+// case that cannot fit in the machine's memory is refused before anything is allocated; one
+// that exceeds what is free now gets a warning.
+void check_memory(const Case& c) {
+  const double count = static_cast<double>(c.integer("/particles/count"));
+  const bool rods = c.string("/particles/shape") == "spherocylinder";
+  double cells = 0.0;
+  if (c.has("/fluid")) {
+    const auto& n = c.at("/fluid/cells");
+    cells = n.at(0).get<double>() * n.at(1).get<double>() * n.at(2).get<double>();
+  }
+  const double kib = 1024.0, gib = kib * kib * kib;
+  const double particle_bytes = count * (rods ? 6.0 : 3.5) * kib, cell_bytes = cells * 1.0 * kib;
+  const double need = 64.0 * kib * kib + particle_bytes + cell_bytes;
+  double total = 0.0, available = 0.0;
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    double value = 0.0;
+    std::string unit;
+    meminfo >> value >> unit;
+    if (key == "MemTotal:") total = value * kib;
+    if (key == "MemAvailable:") available = value * kib;
+  }
+  if (total <= 0.0) return;  // no /proc/meminfo: nothing to compare with
+  const std::string what = particle_bytes >= cell_bytes ? c.where("/particles/count") : c.where("/fluid/cells");
+  if (need > total)
+    throw InputError(what + ": the run needs about " + printf_g(need / gib, 3) + " GiB (" + printf_g(count, 6) +
+                     " particles, " + printf_g(cells, 6) + " fluid cells), more than this machine's " +
+                     printf_g(total / gib, 3) + " GiB of memory; lower /particles/count or /fluid/cells");
+  if (available > 0.0 && need > available)
+    spdlog::warn("the run needs about {} GiB of memory and {} GiB are free now: it may swap or be killed",
+                 printf_g(need / gib, 3), printf_g(available / gib, 3));
+}
+
 bool stderr_is_terminal(std::optional<bool> requested) { return requested.value_or(::isatty(2) == 1); }
 
 // Logs into the folder's run.log for the lifetime of the object.
@@ -817,6 +898,7 @@ RunResult run_case(const RunOptions& options) {
   const Case c = load_case(options.case_file, options.overrides, &plugin_registry(), options.overlays);
   const pipeline::StageFactory make_stages = options.stages ? options.stages : coupling::stage_factory();
   make_schedule(c, false);
+  check_memory(c);
   const int threads = choose_threads(options.threads);
   const std::filesystem::path dir = options.out.value_or(default_results_dir(options.case_file));
   io::ResultsFolder::prepare_new(dir);
@@ -887,6 +969,9 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
                        ": must be later than the run's end, " + printf_g(*old_end) + " s");
     merged["time"]["end"] = *new_end;
   }
+  if (const auto filled = add_defaults_of_new_keys(merged); !filled.empty())
+    spdlog::info("resume: the run's case.json predates {}; taking the default{}", join(filled, ", "),
+                 filled.size() > 1 ? "s" : "");
   const Case c(merged, dir / io::names::case_json, {}, {dir / io::names::case_json});
   const pipeline::StageFactory make_stages = stage_factory ? stage_factory : coupling::stage_factory();
   nlohmann::json manifest;
@@ -929,6 +1014,11 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
                                  {"from_time_s", cp.time},
                                  {"threads", threads},
                                  {"command_line", command_line}};
+  // The simulation first: whatever refuses the resume (a key, a series column) refuses it before
+  // case.json and manifest.json record a new end or a resume that did not happen.
+  Simulation sim(c, out, std::move(particles), std::move(stages), threads, stderr_is_terminal(progress_on_terminal));
+  sim.declare_series();
+  sim.restore(cp);
   if (new_end) {
     out.write_json(io::names::case_json, merged);
     resume_entry["end_s"] = {{"from", *old_end}, {"to", *new_end}};
@@ -936,10 +1026,6 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   }
   manifest["resumes"].push_back(resume_entry);
   out.write_json(io::names::manifest, manifest);
-
-  Simulation sim(c, out, std::move(particles), std::move(stages), threads, stderr_is_terminal(progress_on_terminal));
-  sim.declare_series();
-  sim.restore(cp);
   sim.log_pipeline();
   RunResult result{dir, sim.run()};
   if (result.stopped()) return result;

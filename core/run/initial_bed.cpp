@@ -92,7 +92,8 @@ nlohmann::json bed_specification(const Case& c) {
                                    "/particles/length", "/particles/density", "/time/dem_step",
                                    "/gravity",          "/domain/size"};
   for (const auto& [key, value] : c.at("/contact").items())
-    if (key != "skin" && key != "wall") keys.push_back("/contact/" + key);  // the skin changes no physics
+    if (key != "skin" && key != "max_overlap" && key != "wall")  // neither the skin nor the monitor changes physics
+      keys.push_back("/contact/" + key);
   for (const auto& [key, value] : c.at("/contact/wall").items()) keys.push_back("/contact/wall/" + key);
   if (c.has("/particles/initial/generate")) {
     for (const auto& [key, value] : c.at("/particles/initial/generate").items())

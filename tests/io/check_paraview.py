@@ -50,8 +50,8 @@ def make_case(folder, rods):
             for i in range(6):
                 p = {"position": [0.01 + 0.018 * i, 0.004 + 0.007 * j, 0.008 + 0.014 * k],
                      "velocity": list(rng.uniform(-0.05, 0.05, 3)), "colour": int(k >= 2)}
-                if rods:
-                    a = rng.normal(size=3)
+                if rods:  # near x, the lattice's widest spacing: no rod starts inside another or a wall
+                    a = np.array([1.0, 0.0, 0.0]) + 0.2 * rng.normal(size=3)
                     p["axis"] = list(a / np.linalg.norm(a))
                 particles.append(p)
     shape = {"count": len(particles), "shape": "spherocylinder" if rods else "sphere", "diameter": d,

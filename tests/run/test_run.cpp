@@ -584,3 +584,113 @@ TEST_CASE(
   write_file_atomically(dir / "explicit.json", explicit_file.dump(2));
   CHECK(cli({"run", "explicit.json", "--out", "accepted", "--threads", "1"}, dir).status == 0);
 }
+
+TEST_CASE("run: the overlap monitor reports the deepest contact and stops soft contacts naming the cause") {
+  const fs::path dir = scratch("run_overlap");
+  const fs::path case_file = tiny_case(dir);
+  const Cli ok = cli({"run", case_file.string(), "--out", "ok", "--threads", "1"}, dir);
+  REQUIRE(ok.status == 0);
+  const Json s = read_json(dir / "ok" / "summary.json");
+  const double session = s["max_overlap_over_d_this_session"].get<double>();
+  CHECK(session > 0.0);
+  CHECK(session < 0.25);
+  CHECK(s["max_overlap_this_session_particle"].is_number_integer());
+  const h5::File f = h5::File::open(dir / "ok" / "results.h5");
+  const auto series = f.open_dataset("series/max_overlap_over_d").read<double>();
+  REQUIRE_FALSE(series.empty());
+  for (double v : series) CHECK((v >= 0.0 && v <= session));  // the series samples single steps of the session
+
+  // A limit below what the run reaches stops it at that step, as a run error with the cause.
+  const Cli low = cli({"run", case_file.string(), "--out", "low", "--threads", "1", "--set",
+                       "/contact/max_overlap=" + std::to_string(0.5 * session)},
+                      dir);
+  INFO(low.err);
+  CHECK(low.status == 1);
+  CHECK(low.err.find("error: largest overlap ") != std::string::npos);
+  CHECK(low.err.find("contacts too soft for these impacts; raise /contact/normal_stiffness") != std::string::npos);
+  CHECK(read_json(dir / "low" / "summary.json")["status"] == "failed");
+
+  // The issue's hostile variant: k_n = 5 N/m once ran to the end with overlaps beyond the radius.
+  const Cli soft = cli({"run", case_file.string(), "--out", "soft", "--threads", "1", "--set",
+                        "/contact/normal_stiffness=5", "--set", "/time/end=0.2"},
+                       dir);
+  INFO(soft.err);
+  CHECK(soft.status == 1);
+  CHECK(soft.err.find("% of d at t = ") != std::string::npos);
+  CHECK(soft.err.find("the limit is /contact/max_overlap = 0.25") != std::string::npos);
+
+  // The same contacts cannot settle a bed either: the generator stops with the cause, not with a
+  // bed sunk through the floor that the run would refuse as outside the column.
+  const Cli gen = cli({"run", case_file.string(), "--out", "gen", "--threads", "1", "--set",
+                       "/contact/normal_stiffness=5", "--set", "/particles/initial/file=soft_bed.h5", "--set",
+                       R"(/particles/initial/generate={"method": "lattice", "max_time": 1.0})"},
+                      dir);
+  INFO(gen.err);
+  CHECK(gen.status == 1);
+  CHECK(gen.err.find("bed: settling: largest overlap ") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "soft_bed.h5"));
+}
+
+TEST_CASE("run: a case that cannot fit in memory and an unstable explicit viscous stress are refused before any work") {
+  const fs::path dir = scratch("run_refused");
+  const fs::path case_file = tiny_case(dir);
+  const Cli big = cli({"run", case_file.string(), "--out", "big", "--set", "/particles/count=100000000"}, dir);
+  INFO(big.err);
+  CHECK(big.status == 2);
+  CHECK(big.err.find("/particles/count: the run needs about 334 GiB (1e+08 particles") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "big" / "summary.json"));
+  const Cli viscous = cli({"run", case_file.string(), "--out", "viscous", "--set",
+                           R"(/fluid={"inlet": {"u_mf": 1, "u_over_umf": 2}, "viscosity": 100, "cells": [4, 4, 20]})"},
+                          dir);
+  INFO(viscous.err);
+  CHECK(viscous.status == 2);
+  CHECK(viscous.err.find("/fluid/viscosity: the explicit viscous stress is unstable: viscous number") !=
+        std::string::npos);
+  CHECK(viscous.err.find("lower /fluid/viscosity or /time/cfd_step") != std::string::npos);
+  // Air on the same grid is five orders of magnitude below the limit.
+  const Cli air = cli(
+      {"check", case_file.string(), "--set", R"(/fluid={"inlet": {"u_mf": 1, "u_over_umf": 2}, "cells": [4, 4, 20]})"},
+      dir);
+  INFO(air.err);
+  CHECK(air.status == 0);
+}
+
+TEST_CASE("run: a run started by a build without a newer case key or series column resumes, NaN before") {
+  const fs::path dir = scratch("run_older");
+  const fs::path case_file = tiny_case(dir, 0.04);
+  REQUIRE(cli({"run", case_file.string(), "--out", "out", "--threads", "1"}, dir).status == 0);
+  // Make the folder look as an earlier build left it: no /contact/max_overlap, no overlap column.
+  Json c = read_json(dir / "out" / "case.json");
+  c["contact"].erase("max_overlap");
+  write_file_atomically(dir / "out" / "case.json", c.dump(2));
+  {
+    const hid_t f = H5Fopen((dir / "out" / "checkpoint.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    CHECK(H5Ldelete(f, "series/max_overlap_over_d", H5P_DEFAULT) >= 0);
+    H5Fclose(f);
+  }
+  const Cli r = cli({"run", "--resume", (dir / "out").string(), "--set", "/time/end=0.06", "--threads", "1"}, dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("predates /contact/max_overlap; taking the default") != std::string::npos);
+  CHECK(r.err.find("predates the series column max_overlap_over_d") != std::string::npos);
+  const h5::File f = h5::File::open(dir / "out" / "results.h5");
+  const auto t = f.open_dataset("series/time").read<double>();
+  const auto v = f.open_dataset("series/max_overlap_over_d").read<double>();
+  REQUIRE(t.size() == v.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    INFO("t = " << t[k]);
+    CHECK(std::isnan(v[k]) == (t[k] <= 0.04 + 1e-12));
+  }
+  CHECK(read_json(dir / "out" / "case.json")["time"]["end"] == 0.06);
+
+  // A resume refused while setting up records nothing: the end stays, so the same command works later.
+  Json bad = read_json(dir / "out" / "case.json");
+  bad["contact"]["max_overlap"] = "deep";
+  write_file_atomically(dir / "out" / "case.json", bad.dump(2));
+  const Cli refused = cli({"run", "--resume", (dir / "out").string(), "--set", "/time/end=0.08"}, dir);
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("case.json: /contact/max_overlap: expected a number, got string \"deep\"") !=
+        std::string::npos);
+  CHECK(read_json(dir / "out" / "case.json")["time"]["end"] == 0.06);
+}
