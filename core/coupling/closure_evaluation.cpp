@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -85,13 +86,22 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
   std::size_t failed_chunk = std::numeric_limits<std::size_t>::max();
   std::string failure;
 
+  using Clock = std::chrono::steady_clock;
+  auto lap = [](Clock::time_point& t, double& into) {  // into += the time since t; t = now
+    const auto now = Clock::now();
+    into += std::chrono::duration<double>(now - t).count();
+    t = now;
+  };
+
 #pragma omp parallel
   {
     std::vector<double> slip(3 * chunk_size);
+    FamilyTimes local;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
       const std::size_t begin = static_cast<std::size_t>(c) * chunk_size;
       const std::size_t count = std::min(chunk_size, n - begin);
+      auto t = Clock::now();
       try {
         for (std::size_t k = 0; k < count; ++k) {
           const Vec3 w = fluid_velocity[begin + k] - store.velocity[begin + k];
@@ -99,6 +109,7 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
           slip[3 * k + 1] = w.y;
           slip[3 * k + 2] = w.z;
         }
+        lap(t, local.slip);
         fluidbed_batch b{};
         b.count = count;
         b.fluid_density = rho_f_;
@@ -124,6 +135,7 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
           for (std::size_t k = 0; k < count; ++k)
             if (!(out[k] >= 0.0) || !std::isfinite(out[k]))
               bad("drag model '" + models_.drag->describe() + "'", k, "beta = " + std::to_string(out[k]) + " kg/s");
+          lap(t, local.drag);
         }
         if (models_.lift) {
           fluidbed_result r{&lift[begin].x, 3, nullptr, 0, 0};
@@ -131,6 +143,7 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
           for (std::size_t k = 0; k < count; ++k)
             if (!isfinite(lift[begin + k]))
               bad("lift model '" + models_.lift->info().name + "'", k, "F_L = " + vec_text(lift[begin + k]) + " N");
+          lap(t, local.lift);
         }
         if (models_.torque) {
           fluidbed_result r{&torque[begin].x, 3, nullptr, 0, 0};
@@ -139,6 +152,7 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
             if (!isfinite(torque[begin + k]))
               bad("torque model '" + models_.torque->info().name + "'", k,
                   "T = " + vec_text(torque[begin + k]) + " N m");
+          lap(t, local.torque);
         }
       } catch (const std::exception& e) {
         const std::string text = name_particle(e.what(), store, begin, count);
@@ -148,6 +162,14 @@ void ClosureEvaluation::evaluate(const ParticleStore& store, std::span<const Vec
           failure = text;
         }
       }
+    }
+    const double share = 1.0 / omp_get_num_threads();  // thread time -> about the wall time
+#pragma omp critical(fluidbed_closure_times)
+    {
+      times_.slip += share * local.slip;
+      times_.drag += share * local.drag;
+      times_.lift += share * local.lift;
+      times_.torque += share * local.torque;
     }
   }
   if (failed_chunk != std::numeric_limits<std::size_t>::max()) throw RunError(failure);

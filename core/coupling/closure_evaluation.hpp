@@ -68,6 +68,17 @@ class ClosureEvaluation {
   //! Every model in use, in the order drag, voidage, lift, torque.
   std::vector<ModelCount> counts() const;
 
+  //! Wall time of evaluate() per family [s], accumulated since construction (fluidbed bench
+  //! coupled): per thread two clock reads per family and batch of chunk_size particles, summed over
+  //! the threads and divided by their count (equal chunks, static schedule: about the wall time).
+  struct FamilyTimes {
+    double slip = 0.0;    //!< gathering the slip of the batch
+    double drag = 0.0;    //!< drag with its voidage model, and the check of beta
+    double lift = 0.0;    //!< lift and its check
+    double torque = 0.0;  //!< torque and its check
+  };
+  const FamilyTimes& family_times() const noexcept { return times_; }
+
   //! One line: "drag hoelzer_sommerfeld x di_felice (inputs: slip, fluid fraction); lift ...".
   std::string describe() const;
 
@@ -76,6 +87,7 @@ class ClosureEvaluation {
   Shape shape_;
   double rho_f_, mu_f_;
   bool needs_fluid_fraction_ = false, needs_axis_ = false;
+  mutable FamilyTimes times_;  // timers only, not results: evaluate() stays const
 };
 
 }  // namespace fluidbed::coupling

@@ -277,6 +277,10 @@ class FluidStage : public pipeline::CouplingStage {
       averages_->save(a);
     }
   }
+  std::vector<std::pair<std::string, double>> part_times() const override {
+    const fluid::StepTimes& t = p_->solver.step_times();
+    return {{"predictor", t.predictor}, {"pressure", t.pressure}, {"corrector", t.corrector}};
+  }
   void load(const h5::Group& g) override {
     fluid::FluidState state;
     const auto cells = g.ints_attribute("cells");
@@ -516,6 +520,17 @@ class ClosureStage : public pipeline::CouplingStage {
     for (std::size_t k = 0; k < counts.size(); ++k) counts_before_[k] = static_cast<std::uint64_t>(counts[k]);
     const auto t = g.doubles_attribute("totals");
     if (t.size() == 12) totals_ = {{t[0], t[1], t[2]}, {t[3], t[4], t[5]}, {t[6], t[7], t[8]}, {t[9], t[10], t[11]}};
+  }
+
+  //! Per family that the case selects (drag includes its voidage model); slip: the gather of the inputs.
+  std::vector<std::pair<std::string, double>> part_times() const override {
+    const ClosureEvaluation& e = p_->closures;
+    const ClosureEvaluation::FamilyTimes& t = e.family_times();
+    std::vector<std::pair<std::string, double>> parts{{"slip", t.slip}};
+    if (e.has_drag()) parts.emplace_back("drag", t.drag);
+    if (e.has_lift()) parts.emplace_back("lift", t.lift);
+    if (e.has_torque()) parts.emplace_back("torque", t.torque);
+    return parts;
   }
 
   nlohmann::json summary() const override {

@@ -1,6 +1,7 @@
 #include "fluid/solver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -844,8 +845,12 @@ void Solver::step(double dt, double t) {
   const double t_new = t + dt;
   const double inlet = config_.inlet_velocity(t_new);
 
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   viscous_stresses();
   predictor(dt);
+  const auto t1 = Clock::now();
+  times_.predictor += std::chrono::duration<double>(t1 - t0).count();
   const double reference = poisson_rhs(dt, inlet);
   pressure_solver_.set_coefficients(beta_[0].data(), beta_[1].data(), beta_[2].data());
   const auto res = pressure_solver_.solve(rhs_.data(), phi_.data(), reference, config_.pressure_tolerance,
@@ -861,9 +866,12 @@ void Solver::step(double dt, double t) {
                    std::to_string(res.iterations) + " iterations (relative residual " + printf_g(res.residual, 4) +
                    ", /fluid/pressure/tolerance = " + printf_g(config_.pressure_tolerance, 4) +
                    "); raise /fluid/pressure/max_iterations or check the state");
+  const auto t2 = Clock::now();
+  times_.pressure += std::chrono::duration<double>(t2 - t1).count();
   correct();
   update_fluxes(inlet);
   update_pressure_gradient();
+  times_.corrector += std::chrono::duration<double>(Clock::now() - t2).count();
   measure(dt, t_new, inlet);
   eps_ = eps_new_;
   ++steps_;

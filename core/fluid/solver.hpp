@@ -56,6 +56,14 @@ struct StepDiagnostics {
                                          //!< control volumes of V (S + f_exp - K u^{n+1}) [N]
 };
 
+//! Wall time of the parts of step() [s], accumulated since construction (fluidbed bench coupled):
+//! one clock read per part per step. Not part of the state.
+struct StepTimes {
+  double predictor = 0.0;  //!< viscous stresses and the momentum predictor u*
+  double pressure = 0.0;   //!< Poisson right-hand side and the PCG solve
+  double corrector = 0.0;  //!< velocity correction, face fluxes, pressure gradient
+};
+
 //! Everything the solver evolves, for checkpoints: a resumed solver continues bit-identically.
 struct FluidState {
   std::array<int, 3> cells{0, 0, 0};
@@ -100,6 +108,7 @@ class Solver {
   std::vector<Vec3> cell_velocity() const;
 
   const StepDiagnostics& diagnostics() const noexcept { return diag_; }
+  const StepTimes& step_times() const noexcept { return times_; }
   long long steps() const noexcept { return steps_; }
 
   FluidState export_state() const;
@@ -142,6 +151,7 @@ class Solver {
   std::vector<double> shear_xy_, shear_xz_, shear_yz_;
   std::vector<double> eps_padded_;  // eps with zero-gradient ghost cells (edge means)
   StepDiagnostics diag_;
+  StepTimes times_;
 };
 
 }  // namespace fluidbed::fluid

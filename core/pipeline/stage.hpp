@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "case/case.hpp"
@@ -50,6 +51,11 @@ class CouplingStage {
   //! Everything the stage needs to continue bit-identically after a resume.
   virtual void save(h5::Group& /*group*/) const {}
   virtual void load(const h5::Group& /*group*/) {}
+
+  //! Wall time of the stage's parts [s], accumulated since the stage was made, in the order of the
+  //! step (e.g. the fluid's predictor, pressure, corrector): `fluidbed bench coupled` reports them
+  //! beside the stage's own time. Cheap timers only (a clock read per part and step, or per batch).
+  virtual std::vector<std::pair<std::string, double>> part_times() const { return {}; }
 
   //! Keys merged into summary.json (e.g. mean_pressure_drop_pa), overriding the driver's.
   virtual nlohmann::json summary() const { return nlohmann::json::object(); }
