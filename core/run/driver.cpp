@@ -22,6 +22,7 @@
 #include "io/manifest.hpp"
 #include "io/results.hpp"
 #include "io/state_file.hpp"
+#include "particles/case_reader.hpp"
 #include "registry/registry.hpp"
 #include "run/initial_bed.hpp"
 #include "run/checkpoint.hpp"
@@ -260,20 +261,68 @@ class Simulation {
 
   //! Resumes from a checkpoint: histories, forces, series, snapshot index, wall times, stage states.
   void restore(const Checkpoint& cp) {
-    dem_.import_state(cp.contacts);
+    restore_state(cp, out_.path(io::names::checkpoint));
     wall_before_ = cp.timing.value("wall_time_s", 0.0);
     before_ = StageClock::from_json(cp.timing.value("stage_wall_time_s", nlohmann::json::object()));
     io::Series series = out_.series();  // declared columns, no rows
     series.assign_rows(cp.series);
     out_.restore(cp.particle_times, cp.fluid_times, std::move(series));
     resumes_ = cp.timing.value("resumes", 0) + 1;
-    start_step_ = cp.step;
     resumed_ = true;
+  }
+
+  //! The simulated state of a checkpoint (file `file`) without the results folder's bookkeeping:
+  //! contact histories, the step, every coupling stage's state. Touches no file of the folder.
+  void restore_state(const Checkpoint& cp, const std::filesystem::path& file) {
+    dem_.import_state(cp.contacts);
+    start_step_ = cp.step;
     if (!stages_.empty()) {
-      const h5::File f = h5::File::open(out_.path(io::names::checkpoint));
+      const h5::File f = h5::File::open(file);
       const h5::Group groups = f.open_group("stages");
       for (auto& stage : stages_) stage->load(groups.open_group(stage->name()));
     }
+  }
+
+  //! `fluidbed bench coupled`: `warmup` untimed coupling steps, then `steps` timed ones, exactly as
+  //! run() steps them (coupling_step) but with no series, snapshot or checkpoint in between.
+  StepTimings time_steps(std::int64_t warmup, std::int64_t steps) {
+    StepTimings t;
+    t.state_time_s = dem_.time();
+    for (std::int64_t k = 0; k < warmup; ++k) coupling_step();
+    auto parts_now = [&] {
+      std::vector<std::vector<std::pair<std::string, double>>> parts;
+      for (const auto& stage : stages_) parts.push_back(stage->part_times());
+      return parts;
+    };
+    const StageClock clock0 = stages();
+    const auto parts0 = parts_now();
+    const std::int64_t rebuilds0 = dem_.rebuilds();
+    t.start_time_s = dem_.time();
+    const auto t0 = Clock::now();
+    for (std::int64_t k = 0; k < steps; ++k) coupling_step();
+    t.wall_s = seconds_since(t0);
+    const StageClock clock1 = stages();
+    const auto parts1 = parts_now();
+    t.steps = steps;
+    t.warmup_steps = warmup;
+    t.dem_steps_per_coupling_step = schedule_.coupling_every;
+    t.coupling_step_s = static_cast<double>(schedule_.coupling_every) * schedule_.dt;
+    t.particles = store_.size();
+    t.threads = threads_;
+    t.rebuilds = dem_.rebuilds() - rebuilds0;
+    t.stages.push_back({"dem",
+                        clock1.dem - clock0.dem,
+                        {{"neighbour", clock1.dem_neighbour - clock0.dem_neighbour},
+                         {"forces", clock1.dem_forces - clock0.dem_forces},
+                         {"integration", clock1.dem_integration - clock0.dem_integration}}});
+    for (std::size_t i = 0; i < stages_.size(); ++i) {
+      const std::string name = stages_[i]->name();
+      StepTimings::Stage s{name, clock1.coupling.at(name) - clock0.coupling.at(name), {}};
+      for (std::size_t k = 0; k < parts1[i].size() && k < parts0[i].size(); ++k)
+        s.parts.emplace_back(parts1[i][k].first, parts1[i][k].second - parts0[i][k].second);
+      t.stages.push_back(std::move(s));
+    }
+    return t;
   }
 
   void declare_series() {
@@ -392,16 +441,7 @@ class Simulation {
           step_dem(next - step);
           stage_.dem += seconds_since(t0);
         } else {
-          for (std::int64_t k = step; k < next; k += sub) {
-            const auto t0 = Clock::now();
-            step_dem(sub);
-            stage_.dem += seconds_since(t0);
-            for (std::size_t i = 0; i < stages_.size(); ++i) {
-              const auto t1 = Clock::now();
-              stages_[i]->step(store_, dem_.time());
-              stage_time_[i] += seconds_since(t1);
-            }
-          }
+          for (std::int64_t k = step; k < next; k += sub) coupling_step();
         }
         step = next;
         const bool end = step == schedule_.end_step;
@@ -435,6 +475,18 @@ class Simulation {
   }
 
   static std::int64_t next_multiple(std::int64_t step, std::int64_t every) { return (step / every + 1) * every; }
+
+  //! One coupling step: the DEM sub-cycle, then every coupling stage, each timed (stage_wall_time_s).
+  void coupling_step() {
+    const auto t0 = Clock::now();
+    step_dem(schedule_.coupling_every);
+    stage_.dem += seconds_since(t0);
+    for (std::size_t i = 0; i < stages_.size(); ++i) {
+      const auto t1 = Clock::now();
+      stages_[i]->step(store_, dem_.time());
+      stage_time_[i] += seconds_since(t1);
+    }
+  }
 
   //! `count` DEM steps, the last one on its own, to see whether it rebuilt the neighbour list.
   void step_dem(std::int64_t count) {
@@ -797,6 +849,29 @@ void check_below_lid(const Case& c, const ParticleStore& store) {
 
 bool stderr_is_terminal(std::optional<bool> requested) { return requested.value_or(::isatty(2) == 1); }
 
+// The checkpoint's hydrodynamic terms win over what a stage set up when it was made (they drive
+// the next DEM sub-cycle and are part of the state).
+void take_hydrodynamics(const Checkpoint& cp, ParticleStore& particles) {
+  if (!cp.particles.has_hydrodynamics()) return;
+  particles.drag_beta = cp.particles.drag_beta;
+  particles.fluid_velocity = cp.particles.fluid_velocity;
+  particles.hydro_force = cp.particles.hydro_force;
+  particles.hydro_torque = cp.particles.hydro_torque;
+}
+
+// A checkpoint restored for another case (bench coupled) must hold that case's particles.
+void check_checkpoint_matches(const Case& c, const ParticleStore& s, const std::filesystem::path& file) {
+  const ParticleBlock block = read_particle_block(c);
+  auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(std::fabs(a), std::fabs(b)); };
+  if (s.size() == block.count && s.shape.kind == block.shape.kind && same(s.shape.diameter, block.shape.diameter) &&
+      same(s.shape.length, block.shape.length) && same(s.density, block.density))
+    return;
+  throw InputError(file.string() + ": holds " + std::to_string(s.size()) + " particles of " + s.shape.describe() +
+                   " at " + printf_g(s.density) + " kg/m^3, but " + c.where("/particles") + " has " +
+                   std::to_string(block.count) + " of " + block.shape.describe() + " at " + printf_g(block.density) +
+                   " kg/m^3; the checkpoint belongs to another case");
+}
+
 // Logs into the folder's run.log for the lifetime of the object.
 struct RunLog {
   explicit RunLog(const std::filesystem::path& file) { log::add_file(file.string()); }
@@ -914,14 +989,7 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
   ParticleStore particles = cp.particles;
   stages = make_stages(c, particles);
   if (stages.empty()) check_dem_only(c);
-  // The checkpoint's hydrodynamic terms win over what a stage set up when it was made (they drive
-  // the next DEM sub-cycle and are part of the state).
-  if (cp.particles.has_hydrodynamics()) {
-    particles.drag_beta = cp.particles.drag_beta;
-    particles.fluid_velocity = cp.particles.fluid_velocity;
-    particles.hydro_force = cp.particles.hydro_force;
-    particles.hydro_torque = cp.particles.hydro_torque;
-  }
+  take_hydrodynamics(cp, particles);
   io::ResultsFolder out(dir, make_header(c, particles, stages));
   out.set_analysis_info(mixing_info(c));
   nlohmann::json resume_entry = {{"time", io::utc_timestamp()},
@@ -947,6 +1015,37 @@ RunResult resume_run(const std::filesystem::path& dir, std::optional<int> thread
                dir.string());
   warn_outside_validity(result.summary);
   return result;
+}
+
+StepTimings time_coupling_steps(const Case& c, const std::filesystem::path& checkpoint,
+                                std::optional<int> threads_requested, std::int64_t warmup, std::int64_t steps,
+                                const pipeline::StageFactory& stage_factory) {
+  if (warmup < 0 || steps < 1)
+    throw InputError("time_coupling_steps: needs warmup >= 0 and steps >= 1, got " + std::to_string(warmup) + " and " +
+                     std::to_string(steps));
+  const pipeline::StageFactory make_stages = stage_factory ? stage_factory : coupling::stage_factory();
+  make_schedule(c, false);
+  const int threads = choose_threads(threads_requested);
+  omp_set_num_threads(threads);
+  const Checkpoint cp = read_checkpoint(checkpoint);
+  check_checkpoint_matches(c, cp.particles, checkpoint);
+  ParticleStore particles = cp.particles;
+  std::vector<std::unique_ptr<pipeline::CouplingStage>> stages = make_stages(c, particles);
+  if (stages.empty())
+    throw InputError(c.where("/fluid") + ": the case has no fluid (DEM-only), so no coupling step to time");
+  take_hydrodynamics(cp, particles);
+  // The Simulation keeps its outputs in a results folder; this one is never written (the
+  // constructor touches no file, and time_steps() neither samples, publishes nor checkpoints).
+  io::ResultsFolder out(checkpoint.parent_path(), make_header(c, particles, stages));
+  Simulation sim(c, out, std::move(particles), std::move(stages), threads, false);
+  try {
+    sim.restore_state(cp, checkpoint);
+  } catch (const InputError& e) {  // a stage's state of another case: say which file
+    std::vector<std::string> lines;
+    for (const auto& line : e.lines()) lines.push_back(checkpoint.string() + ": " + line);
+    throw InputError(lines);
+  }
+  return sim.time_steps(warmup, steps);
 }
 
 }  // namespace fluidbed::run

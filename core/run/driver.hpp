@@ -14,10 +14,12 @@
 // contact histories, the series, the snapshot index, the state of every coupling stage). Both the uninterrupted and the resumed run
 // rebuild the neighbour list at every checkpoint, so that a resumed run is bit-identical to an
 // uninterrupted one on the same thread count (all outputs except wall times).
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pipeline/stage.hpp"
@@ -63,6 +65,38 @@ RunResult run_case(const RunOptions& options);
 RunResult resume_run(const std::filesystem::path& dir, std::optional<int> threads,
                      const std::vector<std::string>& command_line, std::optional<bool> progress_on_terminal = {},
                      const pipeline::StageFactory& stages = {}, std::optional<double> new_end = {});
+
+//! What `fluidbed bench coupled` measured (run/benchmark.hpp): wall times [s] over the timed
+//! coupling steps.
+struct StepTimings {
+  std::int64_t steps = 0;                        //!< coupling steps timed
+  std::int64_t warmup_steps = 0;                 //!< untimed coupling steps before them
+  std::int64_t dem_steps_per_coupling_step = 0;  //!< /time/cfd_step / /time/dem_step
+  double coupling_step_s = 0.0;                  //!< simulated time per coupling step [s]
+  double state_time_s = 0.0;                     //!< simulated time of the checkpoint [s]
+  double start_time_s = 0.0;                     //!< simulated time at the first timed step [s]
+  double wall_s = 0.0;                           //!< wall time of the timed steps, end to end [s]
+  std::size_t particles = 0;
+  int threads = 0;
+  std::int64_t rebuilds = 0;  //!< neighbour-list rebuilds during the timed steps
+  //! A stage of the step with the wall time of its parts (pipeline::CouplingStage::part_times).
+  struct Stage {
+    std::string name;
+    double seconds = 0.0;
+    std::vector<std::pair<std::string, double>> parts;
+  };
+  //! In the order of the step: dem (parts neighbour, forces, integration), then every coupling stage.
+  std::vector<Stage> stages;
+};
+
+//! `fluidbed bench coupled`: restores the state of `checkpoint` as `run --resume` does, for case
+//! `c` (which may differ from the run's in anything that keeps the state valid, e.g. the inlet
+//! velocity), runs `warmup` untimed and then `steps` timed coupling steps with the time loop's own
+//! coupling step, and writes nothing (no series, snapshot, checkpoint or log file). Throws
+//! InputError when the checkpoint does not belong to the case (particles, fluid grid, models) or
+//! the case has no coupling stages (DEM-only).
+StepTimings time_coupling_steps(const Case& c, const std::filesystem::path& checkpoint, std::optional<int> threads,
+                                std::int64_t warmup, std::int64_t steps, const pipeline::StageFactory& stages = {});
 
 //! The default results folder of a case: runs/<case file name without .json> in the working folder.
 std::filesystem::path default_results_dir(const std::filesystem::path& case_file);
