@@ -164,7 +164,7 @@ TEST_CASE("--help and -h on every subcommand that fluidbed --help lists: usage, 
     names.push_back(n);
   }
   CHECK(names == std::vector<std::string>{"models", "check", "run", "closure eval", "closure bench", "bench dem",
-                                          "mixing", "compare"});
+                                          "bench coupled", "mixing", "compare"});
   for (const auto& command : commands) {
     for (const char* flag : {"--help", "-h"}) {
       std::vector<std::string> args = command;
@@ -388,4 +388,114 @@ TEST_CASE("closure bench --json prints its timings") {
         "test_sphere_only, test_stokes, test_torque, test_unity, mp_set, sp_set");
   CHECK(bad_input({"closure", "bench", "--n", "0"}) ==
         "error: fluidbed closure bench --n: must be an integer in [1, 1e8], got 0");
+}
+
+// `bench coupled` on the demo case (docs/performance.md), with the standard plugins: from a short
+// run's checkpoint and from a developed state of its own cache; only the report's form is checked,
+// never a timing. The bed is a small one of the demo's column (generated in a second or two).
+TEST_CASE("bench coupled --json: stage times per coupling step from a run folder and from the cache") {
+  const std::string plugins = FLUIDBED_PLUGIN_DIR;
+  const fs::path dir = fs::temp_directory_path() / ("fluidbed_test_cli_" + std::to_string(getpid())) / "bench";
+  fs::create_directories(dir);
+  const std::string demo = std::string(FLUIDBED_SOURCE_DIR) + "/cases/demo/demo.json";
+  const std::vector<std::string> small{"--set", "/particles/count=300", "--set",
+                                       "/particles/initial/file=" + (dir / "bed.h5").string()};
+  auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  // a run of 20 coupling steps, its checkpoint at the end
+  const Result run_result = run(with({"run", demo, "--out", (dir / "run").string(), "--threads", "1", "--set",
+                                      "/time/end=0.002", "--log-level", "warn"},
+                                     small),
+                                plugins);
+  INFO(run_result.err);
+  REQUIRE(run_result.rc == 0);
+
+  auto check_report = [&](const Result& r, int steps) {
+    INFO("stderr: " << r.err);
+    REQUIRE(r.rc == 0);
+    const json j = json::parse(r.out);
+    for (const char* key : {"simulated_s_per_wall_hour", "us_per_coupling_step", "stages", "us_per_particle_step",
+                            "threads", "steps", "particles", "case", "from", "load_average_start", "load_average_end"})
+      CHECK(j.contains(key));
+    CHECK(j["steps"] == steps);
+    CHECK(j["threads"] == 1);
+    CHECK(j["particles"] == 300);
+    const double total = j["us_per_coupling_step"].get<double>();
+    CHECK(std::isfinite(total));
+    CHECK(total > 0.0);
+    CHECK(j["simulated_s_per_wall_hour"].get<double>() > 0.0);
+    double sum = 0.0;
+    for (const char* stage : {"dem", "deposition", "fluid", "interpolation", "closures"}) {
+      INFO(stage);
+      REQUIRE(j["stages"].contains(stage));
+      const double us = j["stages"][stage].get<double>();
+      CHECK(std::isfinite(us));
+      CHECK(us > 0.0);
+      sum += us;
+    }
+    CHECK(sum <= 1.05 * total + 1.0);  // the stages lie inside the step (slack: the clock reads)
+    for (const char* part : {"neighbour", "forces", "integration"}) CHECK(j["parts"]["dem"].contains(part));
+    for (const char* part : {"predictor", "pressure", "corrector"}) CHECK(j["parts"]["fluid"].contains(part));
+    CHECK(j["parts"]["closures"].contains("drag"));
+    for (const auto& [stage, parts] : j["parts"].items()) {
+      double part_sum = 0.0;
+      for (const auto& [name, us] : parts.items()) part_sum += us.get<double>();
+      INFO(stage);
+      CHECK(part_sum <= 1.05 * j["stages"][stage].get<double>() + 1.0);
+    }
+    CHECK(j["load_average_start"].size() == 3);
+    return j;
+  };
+  const json from = check_report(
+      run(with({"bench", "coupled", demo, "--from", (dir / "run").string(), "--steps", "4", "--threads", "1", "--json"},
+               small),
+          plugins),
+      4);
+  CHECK(from["from"] == (dir / "run").string());
+  CHECK(from["state_time_s"].get<double>() == Approx(0.002));
+  CHECK(!fs::exists(dir / "run" / "snapshots" / "particles_000002.h5"));  // nothing written into the folder
+
+  // the cache: developed once, then reused
+  const std::vector<std::string> cached{"bench",     "coupled", demo,      "--cache", (dir / "cache").string(),
+                                        "--develop", "0.001",   "--steps", "3",       "--threads",
+                                        "1",         "--json"};
+  const json first = check_report(run(with(cached, small), plugins), 3);
+  CHECK(first["state"] == "cache");
+  CHECK(first["state_time_s"].get<double>() == Approx(0.001));
+  const Result again = run(with(cached, small), plugins);
+  CHECK_THAT(again.err, Catch::Contains("the developed state of"));
+  CHECK(check_report(again, 3)["from"] == first["from"]);
+
+  // the human-readable table
+  const Result table =
+      run(with({"bench", "coupled", demo, "--from", (dir / "run").string(), "--steps", "2", "--threads", "1"}, small),
+          plugins);
+  REQUIRE(table.rc == 0);
+  CHECK_THAT(table.out, Catch::Contains("us/coupling"));
+  CHECK_THAT(table.out, Catch::Contains("simulated s per wall hour"));
+
+  // bad input: one line, exit 2, before any step
+  fs::create_directories(dir / "empty");
+  CHECK_THAT(bad_input(with({"bench", "coupled", demo, "--from", (dir / "nowhere").string()}, small), plugins),
+             Catch::Contains("--from " + (dir / "nowhere").string() + ": no such results folder"));
+  CHECK_THAT(bad_input(with({"bench", "coupled", demo, "--from", (dir / "empty").string()}, small), plugins),
+             Catch::Contains("no checkpoint.h5"));
+  CHECK_THAT(bad_input({"bench", "coupled", demo, "--from", (dir / "run").string(), "--set", "/particles/count=200",
+                        "--set", "/particles/initial/file=" + (dir / "bed.h5").string()},
+                       plugins),
+             Catch::Contains("the checkpoint belongs to another case"));
+  CHECK_THAT(bad_input({"bench", "coupled", demo, "--from", (dir / "run").string(), "--set", "/fluid/cells=[4,1,30]",
+                        "--set", "/particles/count=300"},
+                       plugins),
+             Catch::Contains("does not match the case's /fluid/cells"));
+  for (const char* steps : {"0", "-3", "abc", "1.5"})
+    CHECK_THAT(bad_input(with({"bench", "coupled", demo, "--steps", steps}, small), plugins),
+               Catch::StartsWith("error: fluidbed bench coupled --steps: expected"));
+  CHECK_THAT(bad_input({"bench", "coupled", demo, "--stpes", "3"}, plugins),
+             Catch::Contains("unknown option '--stpes' (did you mean '--steps'?)"));
+  CHECK_THAT(bad_input({"bench", "coupled"}, plugins), Catch::Contains("bench coupled"));
+  CHECK_THAT(bad_input({"bench", "coupled", demo, "--from", (dir / "run").string(), "--develop", "1"}, plugins),
+             Catch::Contains("--cache and --develop"));
 }

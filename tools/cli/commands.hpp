@@ -15,6 +15,7 @@ int cmd_closure_eval(const Tokens& args);   // cmd_closure.cpp
 int cmd_closure_bench(const Tokens& args);  // cmd_closure.cpp
 int cmd_run(const Tokens& args);            // cmd_run.cpp
 int cmd_bench_dem(const Tokens& args);      // cmd_bench_dem.cpp
+int cmd_bench_coupled(const Tokens& args);  // cmd_bench_coupled.cpp
 int cmd_mixing(const Tokens& args);         // cmd_mixing.cpp
 int cmd_compare(const Tokens& args);        // cmd_compare.cpp
 

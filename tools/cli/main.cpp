@@ -40,6 +40,8 @@ const std::vector<Subcommand>& subcommands() {
       {"closure eval", "--family F --model NAME ...   evaluate one closure at one state", cmd_closure_eval},
       {"closure bench", "[--family F] [--model NAME] [--n N] [--threads T] [--json]", cmd_closure_bench},
       {"bench dem", "--shape sphere|ar4 --state dense|agitated [--threads N] [--steps K] [--json]", cmd_bench_dem},
+      {"bench coupled", "CASE.json [--from RUN_DIR] [--set /ptr=value ...] [--steps N] [--threads T] [--json]",
+       cmd_bench_coupled},
       {"mixing", "RESULTS [--grid NX,NY,NZ] [--csv FILE]", cmd_mixing},
       {"compare", "SWEEP.json [--out DIR] [--jobs J]", cmd_compare},
   };
