@@ -140,7 +140,7 @@ TEST_CASE("version and usage") {
   CHECK(bad_input({"closure", "evl"}) == "error: fluidbed closure: unknown subcommand 'evl'; valid: eval, bench");
 }
 
-TEST_CASE("--help and -h on every subcommand that fluidbed --help lists: usage, options, example, exit 0") {
+TEST_CASE("every subcommand that fluidbed --help lists takes --help and -h: usage, options, example, exit 0") {
   const Result top = run({"--help"});
   REQUIRE(top.rc == 0);
   CHECK(top.err.empty());
