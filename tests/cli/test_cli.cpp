@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -448,6 +449,14 @@ TEST_CASE("bench coupled --json: stage times per coupling step from a run folder
     CHECK(j["load_average_start"].size() == 3);
     return j;
   };
+  // every file of the run folder with its size and time of last write
+  auto listing = [&] {
+    std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "run"))
+      files[e.path().string()] = {e.is_regular_file() ? e.file_size() : 0, e.last_write_time()};
+    return files;
+  };
+  const auto before = listing();
   const json from = check_report(
       run(with({"bench", "coupled", demo, "--from", (dir / "run").string(), "--steps", "4", "--threads", "1", "--json"},
                small),
@@ -455,7 +464,7 @@ TEST_CASE("bench coupled --json: stage times per coupling step from a run folder
       4);
   CHECK(from["from"] == (dir / "run").string());
   CHECK(from["state_time_s"].get<double>() == Approx(0.002));
-  CHECK(!fs::exists(dir / "run" / "snapshots" / "particles_000002.h5"));  // nothing written into the folder
+  CHECK(listing() == before);  // nothing written into the run folder
 
   // the cache: developed once, then reused
   const std::vector<std::string> cached{"bench",     "coupled", demo,      "--cache", (dir / "cache").string(),
