@@ -59,6 +59,11 @@ std::filesystem::path cached_state(const CoupledBenchmarkOptions& o) {
                      printf_g(o.develop_s));
   const std::vector<std::string> sets = developing_overrides(o);
   const Case dev = load_case(o.case_file, sets, &plugin_registry(), o.overlays);
+  // The developing run ends on a coupling step (say so here rather than about the --set it gets).
+  const double cfd = dev.number("/time/cfd_step"), k = std::round(o.develop_s / cfd);
+  if (!(k >= 1.0) || std::fabs(k * cfd - o.develop_s) > 1e-9 * o.develop_s)
+    throw InputError("fluidbed bench coupled --develop: " + printf_g(o.develop_s) +
+                     " s is not a positive whole multiple of /time/cfd_step (" + printf_g(cfd) + " s)");
   const auto [name, key] = cache_key(dev, o.case_file);
   const std::filesystem::path root = o.cache_dir.empty() ? default_coupled_cache_dir() : o.cache_dir;
   const std::filesystem::path dir = root / name;

@@ -505,6 +505,12 @@ TEST_CASE("bench coupled --json: stage times per coupling step from a run folder
   CHECK_THAT(bad_input({"bench", "coupled", demo, "--stpes", "3"}, plugins),
              Catch::Contains("unknown option '--stpes' (did you mean '--steps'?)"));
   CHECK_THAT(bad_input({"bench", "coupled"}, plugins), Catch::Contains("bench coupled"));
+  CHECK_THAT(bad_input(with({"bench", "coupled", demo, "--cache", (dir / "cache2").string(), "--develop", "0.00015",
+                             "--log-level", "error"},
+                            small),
+                       plugins),
+             Catch::Contains("--develop: 0.00015 s is not a positive whole multiple of /time/cfd_step (0.0001 s)"));
+  CHECK(!fs::exists(dir / "cache2"));
   CHECK_THAT(bad_input({"bench", "coupled", demo, "--from", (dir / "run").string(), "--develop", "1"}, plugins),
              Catch::Contains("--cache and --develop"));
 }
