@@ -523,6 +523,9 @@ class Simulation {
     std::string remedy = "raise /contact/normal_stiffness (and lower /time/dem_step to keep 10 steps per contact)";
     remedy += stages_.empty() ? " or lower the impact speeds (gravity, initial velocities)"
                               : " or lower /fluid/inlet/u_over_umf";
+    if (params_.contact.restitution < 0.3)  // the stress map: strongly damped beds sink into themselves
+      remedy += ", or raise /contact/restitution (" + printf_g(params_.contact.restitution) +
+                ": beds this strongly damped sink, docs/stability.md)";
     throw RunError("largest overlap " + printf_g(100.0 * ratio, 3) + " % of d at t = " + printf_g(t, 6) +
                    " s (particle " + std::to_string(st.deepest_overlap_id) +
                    "): contacts too soft for these impacts; " + remedy +

@@ -200,6 +200,7 @@ struct Running {
   pid_t pid = -1;
   Clock::time_point started;
   std::uintmax_t log_offset = 0;
+  bool timed_out = false;  // killed after RunnerOptions::timeout_s
 };
 
 std::string run_label(const Sweep& s, std::size_t index) {
@@ -367,7 +368,10 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
       spdlog::info("compare: {}: finished in {} ({})", run_label(sweep, r.task.index), duration_text(wall), t95);
       return;
     }
-    if (WIFSIGNALED(status)) {
+    if (r.timed_out) {
+      outcome.error = "no result within the time limit of " + duration_text(options.timeout_s) +
+                      ": killed (a hang, or far slower than the limit allows)";
+    } else if (WIFSIGNALED(status)) {
       outcome.error = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
                       strsignal(WTERMSIG(status)) + ")";
     } else {
@@ -420,6 +424,12 @@ std::vector<RunOutcome> run_sweep(const Sweep& sweep, const RunnerOptions& optio
       }
     }
     const auto now = Clock::now();
+    if (options.timeout_s > 0.0)
+      for (auto& r : running)
+        if (!r.timed_out && std::chrono::duration<double>(now - r.started).count() > options.timeout_s) {
+          r.timed_out = true;
+          kill(r.pid, SIGKILL);
+        }
     if (!running.empty() && std::chrono::duration<double>(now - last_status).count() >= options.status_interval_s) {
       last_status = now;
       for (const auto& r : running)

@@ -76,6 +76,7 @@ struct RunnerOptions {
   int jobs = 1;
   int threads = 1;                  //!< per run
   double status_interval_s = 60.0;  //!< progress lines of the running runs
+  double timeout_s = 0.0;           //!< > 0: a run still going after this wall time is killed (fluidbed stress)
 };
 
 //! What happened to one run in this invocation.

@@ -137,7 +137,7 @@ TEST_CASE("version and usage") {
   CHECK(v.err.empty());
   CHECK(bad_input({"modles"}) ==
         "error: fluidbed: unknown command 'modles' (did you mean 'models'?); valid commands: "
-        "--version, models, check, run, closure, bench, mixing, compare");
+        "--version, models, check, run, closure, bench, mixing, compare, stress");
   CHECK(bad_input({"closure", "evl"}) == "error: fluidbed closure: unknown subcommand 'evl'; valid: eval, bench");
 }
 
@@ -165,7 +165,7 @@ TEST_CASE("every subcommand that fluidbed --help lists takes --help and -h: usag
     names.push_back(n);
   }
   CHECK(names == std::vector<std::string>{"models", "check", "run", "closure eval", "closure bench", "bench dem",
-                                          "bench coupled", "mixing", "compare"});
+                                          "bench coupled", "mixing", "compare", "stress"});
   for (const auto& command : commands) {
     for (const char* flag : {"--help", "-h"}) {
       std::vector<std::string> args = command;

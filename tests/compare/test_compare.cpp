@@ -933,3 +933,40 @@ TEST_CASE("compare: a reference group of seeds gives the noise floor, and each o
   CHECK_THAT(bad2.err, Catch::Contains("bad2.json: /groups/0: a reference group needs a 'name'"));
   CHECK_THAT(bad2.err, Catch::Contains("bad2.json: /groups/1/reference: expected true or false, got a string"));
 }
+
+// ------------------------------------------------------------------------------ stability map
+
+TEST_CASE("stress: the variants of a case are classified, and each guard names its cause") {
+  const fs::path dir = folder("stress");
+  write_tiny_case(dir, 0.01);
+  const Result r =
+      run_fluidbed({"stress", "tiny.json", "--out", "map", "--knobs", "dem_step,normal_stiffness,restitution", "--time",
+                    "0.01", "--jobs", "2", "--no-plots"},
+                   dir);
+  INFO(r.err);
+  REQUIRE(r.rc == 0);  // nothing unstable
+  const json map = read_json(dir / "map" / "stability.json");
+  std::map<std::string, json> by;
+  for (const auto& row : map["runs"]) by[row["run"].get<std::string>()] = row;
+  CHECK(by.at("base")["class"] == "stable");
+  CHECK(by.at("base_dem_step_x4")["class"] == "guarded");  // 2.5 steps per contact
+  CHECK_THAT(by.at("base_dem_step_x4")["message"].get<std::string>(), Catch::Contains("at least 10 are needed"));
+  CHECK(by.at("base_normal_stiffness_x0.001")["class"] == "guarded");  // the overlap monitor, while settling
+  CHECK_THAT(by.at("base_normal_stiffness_x0.001")["message"].get<std::string>(),
+             Catch::Contains("contacts too soft to carry the bed"));
+  CHECK(by.at("base_restitution_0.9")["value"] == "0.9");
+  CHECK(by.at("base_restitution_0.9")["pointer"] == "/contact/restitution");
+  CHECK(map["counts"]["stable"].get<int>() + map["counts"]["guarded"].get<int>() ==
+        static_cast<int>(map["runs"].size()));
+  // The variants that change what a bed depends on settle their own bed; the derived case has the short end.
+  CHECK(fs::exists(dir / "map" / "beds" / "base.h5"));
+  CHECK(fs::exists(dir / "map" / "beds" / "restitution_0.9.h5"));
+  CHECK(read_json(dir / "map" / "base.json")["time"]["end"] == 0.01);
+  CHECK_THAT(read_text_file(dir / "map" / "stability.md"),
+             Catch::Contains("| restitution | `/contact/restitution` | 0.9 ("));
+
+  // Bad input: an unknown knob names the valid ones.
+  const Result bad = run_fluidbed({"stress", "tiny.json", "--knobs", "dem_stp"}, dir);
+  CHECK(bad.rc == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--knobs: unknown knob 'dem_stp' (did you mean 'dem_step'?); valid: dem_step,"));
+}

@@ -167,6 +167,9 @@ int compare_runs(const sweep::Sweep& s, const sweep::RunnerOptions& options) {
 
 }  // namespace
 
+fs::path fluidbed_executable() { return this_executable(); }
+int sweep_plots(const fs::path& out) { return make_plots(this_executable(), out); }
+
 int cmd_compare(const Tokens& tokens) {
   const ArgSpec spec{
       "compare",

@@ -44,6 +44,8 @@ const std::vector<Subcommand>& subcommands() {
        cmd_bench_coupled},
       {"mixing", "RESULTS [--grid NX,NY,NZ] [--csv FILE]", cmd_mixing},
       {"compare", "SWEEP.json [--out DIR] [--jobs J]", cmd_compare},
+      {"stress", "CASE.json [--out DIR] [--knobs K,...] [--time T] [--jobs J]   map where a case stays stable",
+       cmd_stress},
   };
   return list;
 }

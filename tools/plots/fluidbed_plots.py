@@ -496,3 +496,37 @@ def pareto_figure(accuracy, path, title=None):
     ax.legend(fontsize=7)
     fig.tight_layout()
     return _save(fig, path)
+
+
+STABILITY_COLOURS = {"stable": "#4daf4a", "guarded": "#ff7f00", "unstable": "#e41a1c", "not run": "#bbbbbb"}
+
+
+def stability_figure(stability, path, title=None):
+    """The map of a stability.json (fluidbed stress, docs/stability.md): one row per knob, one cell
+    per level in the order run, coloured by class (stable, guarded by a guard, unstable without one),
+    labelled with the level's value."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
+    rows = {}
+    for r in stability.get("runs", []):
+        rows.setdefault(r["knob"], []).append(r)
+    if not rows:
+        print("stability: no variants; %s not made" % path, file=sys.stderr)
+        return None
+    width = max(len(v) for v in rows.values())
+    fig, ax = plt.subplots(figsize=(1.6 + 1.3 * width, 0.9 + 0.42 * len(rows)))
+    for y, (knob, runs) in enumerate(rows.items()):
+        for x, r in enumerate(runs):
+            ax.add_patch(plt.Rectangle((x, -y - 1), 0.95, 0.9, color=STABILITY_COLOURS.get(r["class"], "#bbbbbb")))
+            label = r["value"] if len(r["value"]) <= 14 else r["value"][:13] + "…"
+            ax.text(x + 0.47, -y - 0.55, label, ha="center", va="center", fontsize=6)
+    ax.set_xlim(0, width)
+    ax.set_ylim(-len(rows), 0)
+    ax.set_yticks([-y - 0.55 for y in range(len(rows))])
+    ax.set_yticklabels(list(rows.keys()), fontsize=7)
+    ax.set_xticks([])
+    ax.legend(handles=[Patch(color=c, label=k) for k, c in STABILITY_COLOURS.items()], fontsize=6,
+              loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    ax.set_title(title or "Stability map", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -7,6 +7,7 @@
   side_views/<run>.png    side views coloured by initial layer at six instants (Figs. 5, 6)
   <name>.png              each figure of the sweep file's "figures" (e.g. Figs. 3, 7, 8, 9)
   accuracy_pareto.png     speed-up against the worst deviation in noise units (OUT/accuracy.json, docs/accuracy.md)
+  stability_map.png       for a `fluidbed stress` folder (OUT/stability.json, docs/stability.md): the map alone
 
 Usage: /usr/bin/python3 tools/plots/plot_sweep.py OUT   (fluidbed compare runs it after the table)
 Runs without results.h5 (not started, or failed before the first snapshot) are left out.
@@ -51,6 +52,13 @@ def main():
             runs.append(fp.Run(row["dir"], name=row["run"], case=row["case"], u_over_umf=row.get("u_over_umf"),
                                status=row.get("status")))
     plots = os.path.join(args.out, "plots")
+    stability = os.path.join(args.out, "stability.json")
+    if os.path.isfile(stability):  # a stress map: its variants' own figures would say nothing
+        with open(stability) as f:
+            stress = json.load(f)
+        fp.stability_figure(stress, os.path.join(plots, "stability_map.png"),
+                            title="Stability map of %s" % os.path.basename(stress["case"]))
+        return 0
     if not runs:
         print("plots: no run has results yet; nothing to plot", file=sys.stderr)
         return 0
