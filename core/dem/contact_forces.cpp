@@ -183,6 +183,8 @@ FLUIDBED_HOT void scatter_batch(const BatchRefs& b, int n, const PairRefs& l, Ve
 struct LidTally {
   std::int64_t contacts = 0, starts = 0;
   double force = 0.0;  //!< upward, on the lid [N]
+  Vec3 side_force;     //!< of the four side walls on the particles [N] (the momentum balance, docs/study.md)
+  Vec3 floor_force;    //!< of the floor z = 0 on the particles [N]
 };
 
 //! Step 4: the wall contacts of rows [first_row, last_row) (few contacts: scalar); the lid's into `lid`.
@@ -228,6 +230,10 @@ FLUIDBED_HOT void wall_contacts_of_rows(Engine::Impl& e, std::int32_t first_row,
                                         Rolling == RollingModel::epsd2 ? wroll[k] : no_roll, f, m);
       F[i] += f;
       T[i] += cross(arm, f) + m;
+      if ((code >> 1) < 4)
+        lid.side_force += f;
+      else if ((code >> 1) == 4)
+        lid.floor_force += f;
       if ((code >> 1) == kLid) {
         ++lid.contacts;
         lid.starts += began;
@@ -394,9 +400,12 @@ void apply_deferred(Engine::Impl& e) {
 //! evaluation), which adds to the lid's totals.
 void count_contacts(Engine::Impl& e, bool update) {
   std::int64_t contacts = 0, wall_contacts = 0;
+  Vec3 side, floor;
   for (int c = 0; c < e.threads.used; ++c) {
     contacts += e.forces.contacts[c];
     wall_contacts += e.forces.wall_contacts[c];
+    side += e.forces.side_force[c];
+    floor += e.forces.floor_force[c];
     e.stats.large_overlaps += e.forces.large[c];
     const DeepestContact& d = e.forces.deepest[c];
     if (d.row >= 0 && d.overlap > e.stats.deepest_overlap) {  // range order: deterministic for a thread count
@@ -407,6 +416,8 @@ void count_contacts(Engine::Impl& e, bool update) {
   }
   e.stats.pair_contacts = contacts;
   e.stats.wall_contacts = wall_contacts;
+  e.stats.side_wall_force = side;
+  e.stats.floor_force = floor;
   e.stats.contacts_per_particle = e.size() ? 2.0 * static_cast<double>(contacts) / static_cast<double>(e.size()) : 0.0;
   if (!e.params.closed_top) return;
   std::int64_t lid_contacts = 0, lid_starts = 0;
@@ -443,6 +454,8 @@ void compute_forces(Engine::Impl& e) {
     e.forces.lid_contacts[c] = lid.contacts;
     e.forces.lid_starts[c] = lid.starts;
     e.forces.lid_force[c] = lid.force;
+    e.forces.side_force[c] = lid.side_force;
+    e.forces.floor_force[c] = lid.floor_force;
   }
   if (threads > 1) apply_deferred(e);
   count_contacts(e, Update);

@@ -78,6 +78,7 @@ struct ForceBuffers {
   std::vector<std::int64_t> contacts, wall_contacts, large;
   std::vector<std::int64_t> lid_contacts, lid_starts;  //!< touching lid contacts, those that began this step
   std::vector<double> lid_force;                       //!< upward force on the lid [N]
+  std::vector<Vec3> side_force, floor_force;           //!< of the side walls and the floor on the particles [N]
   std::vector<DeepestContact> deepest;
   void resize(int threads) {
     deferred.resize(threads);
@@ -88,6 +89,8 @@ struct ForceBuffers {
     lid_contacts.assign(threads, 0);
     lid_starts.assign(threads, 0);
     lid_force.assign(threads, 0.0);
+    side_force.assign(threads, Vec3{});
+    floor_force.assign(threads, Vec3{});
     deepest.assign(threads, DeepestContact{});
   }
 };

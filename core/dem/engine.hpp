@@ -53,6 +53,8 @@ struct Statistics {
   std::int64_t lid_contact_starts = 0;  //!< lid contacts that began, since t = 0
   double lid_impulse = 0;               //!< sum of lid_force dt over the steps since t = 0 [N s]
   double lid_peak_force = 0;            //!< the largest lid_force of a step since t = 0 [N]
+  Vec3 side_wall_force;                 //!< of the four side walls on the particles, last evaluation [N]
+  Vec3 floor_force;                     //!< of the floor on the particles, last evaluation [N]
   StageTimes time;
 };
 

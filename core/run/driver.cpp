@@ -342,6 +342,8 @@ class Simulation {
     s.add_column("coordination_number", "1");
     s.add_column("max_overlap_over_d", "1", 1,
                  "deepest contact (pair or wall) of the last DEM step over the particle diameter");
+    s.add_column("side_wall_force", "N", 3, "force of the four side walls on the particles at the sample");
+    s.add_column("floor_force", "N", 3, "force of the floor z = 0 on the particles at the sample");
     if (params_.closed_top) {  // the lid's columns exist only with a closed top (open: the earlier layout)
       s.add_column("lid_contacts", "1", 1, "touching lid contacts at the sample (rods: per cap)");
       s.add_column("lid_force", "N", 1, "upward force of the particles on the lid at the sample");
@@ -614,6 +616,8 @@ class Simulation {
     s.set("particles_outside", static_cast<double>(count_outside()));
     s.set("coordination_number", dem_.statistics().contacts_per_particle);
     s.set("max_overlap_over_d", dem_.statistics().deepest_overlap / diameter_);
+    s.set("side_wall_force", dem_.statistics().side_wall_force);
+    s.set("floor_force", dem_.statistics().floor_force);
     if (params_.closed_top) {
       const dem::Statistics& st = dem_.statistics();
       s.set("lid_contacts", static_cast<double>(st.lid_contacts));

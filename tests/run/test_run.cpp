@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <thread>
 
@@ -693,4 +694,26 @@ TEST_CASE("run: a run started by a build without a newer case key or series colu
   CHECK(refused.err.find("case.json: /contact/max_overlap: expected a number, got string \"deep\"") !=
         std::string::npos);
   CHECK(read_json(dir / "out" / "case.json")["time"]["end"] == 0.06);
+}
+
+TEST_CASE("run: the walls' forces on a bed at rest carry its weight (the momentum balance's wall terms)") {
+  const fs::path dir = scratch("run_wall_forces");
+  const fs::path case_file = tiny_case(dir, 0.01);
+  const Cli r = cli({"run", case_file.string(), "--out", "out", "--threads", "1", "--set",
+                     "/particles/initial/file=gen.h5", "--set", R"(/particles/initial/generate={"method": "lattice"})"},
+                    dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const h5::File f = h5::File::open(dir / "out" / "results.h5");
+  const auto floor = f.open_dataset("series/floor_force").read<double>();  // rows x 3
+  const auto side = f.open_dataset("series/side_wall_force").read<double>();
+  REQUIRE(floor.size() == side.size());
+  REQUIRE(floor.size() >= 6);
+  const double weight = 320 * 2500.0 * (std::numbers::pi / 6.0) * std::pow(5.3e-3, 3) * 9.81;  // M g [N]
+  const std::size_t last = floor.size() - 3;                                                   // z of the last sample
+  CHECK(floor[last + 2] + side[last + 2] == Approx(weight).epsilon(0.005));
+  CHECK(floor[last + 2] > 0.9 * weight);  // the floor carries most of it, the walls the rest by friction
+  CHECK(std::fabs(floor[last] + side[last]) <
+        0.005 * weight);  // no net horizontal force: the walls balance the floor's friction
+  CHECK(std::fabs(floor[last + 1] + side[last + 1]) < 0.005 * weight);
 }
