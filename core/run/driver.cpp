@@ -555,6 +555,24 @@ class Simulation {
     return s;
   }
 
+  //! A closed column keeps every particle: one outside it went through a wall (docs/stability.md).
+  [[noreturn]] void throw_left_column(double t, std::int64_t outside) const {
+    const Vec3 L = params_.domain;
+    std::size_t i = 0;
+    while (i < store_.size()) {
+      const Vec3& p = store_.position[i];
+      if (p.x < 0.0 || p.x > L.x || p.y < 0.0 || p.y > L.y || p.z < 0.0 || p.z > L.z) break;
+      ++i;
+    }
+    const Vec3& p = store_.position[std::min(i, store_.size() - 1)];
+    throw RunError("t = " + printf_g(t) + " s: " + std::to_string(outside) +
+                   " particle(s) left the closed column through a wall (particle " +
+                   std::to_string(store_.id[std::min(i, store_.size() - 1)]) + " at (" + printf_g(p.x, 4) + ", " +
+                   printf_g(p.y, 4) + ", " + printf_g(p.z, 4) +
+                   ") m): a wall contact too soft or too short for the step; lower /time/dem_step or "
+                   "/contact/max_overlap, or raise /contact/normal_stiffness");
+  }
+
   std::int64_t count_outside() const {
     const Vec3 L = params_.domain;
     std::int64_t n = 0;
@@ -613,7 +631,9 @@ class Simulation {
     s.set("kinetic_energy", ke);
     s.set("max_speed", dem_.max_speed());
     s.set("bed_height", analysis::bed_height(store_.position));
-    s.set("particles_outside", static_cast<double>(count_outside()));
+    const std::int64_t outside = count_outside();
+    s.set("particles_outside", static_cast<double>(outside));
+
     s.set("coordination_number", dem_.statistics().contacts_per_particle);
     s.set("max_overlap_over_d", dem_.statistics().deepest_overlap / diameter_);
     s.set("side_wall_force", dem_.statistics().side_wall_force);
@@ -647,6 +667,7 @@ class Simulation {
     s.set("wall_time_checkpoint", total.checkpoint);
     for (const auto& [name, t] : total.coupling) s.set("wall_time_" + name, t);
     s.commit();
+    if (outside > 0 && params_.closed_top) throw_left_column(t, outside);  // after the sample: the series shows it
   }
 
   void snapshot() {

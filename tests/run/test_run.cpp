@@ -717,3 +717,16 @@ TEST_CASE("run: the walls' forces on a bed at rest carry its weight (the momentu
         0.005 * weight);  // no net horizontal force: the walls balance the floor's friction
   CHECK(std::fabs(floor[last + 1] + side[last + 1]) < 0.005 * weight);
 }
+
+TEST_CASE("run: a particle that leaves a closed column through a wall stops the run, naming it") {
+  const fs::path dir = scratch("run_through_wall");
+  const fs::path case_file = tiny_case(dir);
+  // Contacts far too soft, and the overlap monitor switched off: the bed sinks through the floor.
+  const Cli r = cli({"run", case_file.string(), "--out", "out", "--threads", "1", "--set",
+                     "/contact/normal_stiffness=5", "--set", "/contact/max_overlap=1", "--set", "/time/end=0.5"},
+                    dir);
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("particle(s) left the closed column through a wall (particle ") != std::string::npos);
+  CHECK(read_json(dir / "out" / "summary.json")["status"] == "failed");
+}
