@@ -918,6 +918,11 @@ TEST_CASE("compare: a reference group of seeds gives the noise floor, and each o
   const std::string md = read_text_file(out / "accuracy.md");
   CHECK_THAT(md, Catch::Contains("| tiny_0.9 | `/contact/restitution=0.9` | seeds |"));
 
+  // --report on a folder where nothing ran is one line, not a failed write of table.csv.tmp.
+  const Result none = run_fluidbed({"compare", "sweep.json", "--report", "--out", "nowhere"}, dir);
+  CHECK(none.rc == 2);
+  CHECK_THAT(none.err, Catch::Contains("nowhere: no such sweep folder"));
+
   // Bad input: a "compared_with" that names no reference group, a reference group without a name.
   write(dir / "bad.json", R"({"groups": [
       {"name": "seeds", "reference": true, "cases": {"tiny": "tiny.json"}, "sets": {"s1": {"/seed": 1}}},

@@ -266,6 +266,9 @@ int cmd_compare(const Tokens& tokens) {
   if (only) return compare_runs(sweep::only_runs(s, args.values("--run")), options);
 
   const bool report = args.flag("--report");
+  if (std::error_code ec; report && !fs::is_directory(out, ec))
+    throw InputError("fluidbed compare --report: " + out.string() +
+                     ": no such sweep folder (nothing of this sweep has run there; run it, or give --out)");
   const auto outcomes =
       report ? std::vector<sweep::RunOutcome>(s.runs.size(), sweep::RunOutcome{"report", std::nullopt, ""})
              : sweep::run_sweep(s, options);
