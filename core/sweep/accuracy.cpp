@@ -245,8 +245,9 @@ ojson compare_with_seeds(const RunObservables& candidate, const std::vector<cons
 
   // Distances to the seeds' mean: the candidate's, against each seed's to the mean of the others.
   const auto distance = [&](const char* name, const char* units, auto&& measure) {
+    // Two seeds give one distance twice (D is symmetric): no spread. Three are the least.
     std::vector<double> own;
-    for (std::size_t i = 0; i < seeds.size() && seeds.size() >= 2; ++i) {
+    for (std::size_t i = 0; i < seeds.size() && seeds.size() >= 3; ++i) {
       std::vector<const RunObservables*> others;
       for (std::size_t k = 0; k < seeds.size(); ++k)
         if (k != i) others.push_back(seeds[k]);
@@ -256,6 +257,7 @@ ojson compare_with_seeds(const RunObservables& candidate, const std::vector<cons
     if (!d && own.empty()) return;
     ojson j = judged(d, own, true, units);
     j["reference_is"] = "each seed's distance to the mean of the other seeds";
+    if (seeds.size() < 3) j["note"] = "a distance needs three reference seeds for a noise floor";
     out[name] = j;
   };
   distance("mixing_entropy_curve_largest_difference", "1",
