@@ -819,6 +819,20 @@ void Solver::measure(double dt, double t_new, double inlet) {
   d.exchange_force = force;
   diag_ = d;
 
+  // The gas mass balance: inflow - outflow - d/dt of the gas volume is round-off in a converged
+  // step (below 1e-8 of the inflow on the paper's beds); far above it the pressure solve did not
+  // enforce continuity, and the velocities it leaves grow until the CFL guard sees them.
+  const double flow_scale = std::max(std::abs(d.inflow), 1e-2 * config_.inlet_superficial_velocity() * g.inlet_area());
+  const double allowed = 1e-4 * flow_scale + 1e-9 * Vc * double(nx) * ny * nz / dt;
+  if (std::isfinite(d.mass_balance_error) && std::abs(d.mass_balance_error) > allowed) {
+    std::ostringstream msg;
+    msg << "fluid step to t = " << printf_g(t_new, 4) << " s: the gas mass balance is off by "
+        << printf_g(d.mass_balance_error, 3) << " m^3/s (inflow " << printf_g(d.inflow, 4) << " m^3/s, limit "
+        << printf_g(allowed, 3)
+        << "): the pressure solve did not enforce continuity; tighten /fluid/pressure/tolerance (now "
+        << printf_g(config_.pressure_tolerance, 3) << ") or raise /fluid/pressure/max_iterations";
+    throw RunError(msg.str());
+  }
   if (cfl > config_.max_cfl) {
     const auto dims = g.face_counts(cfl_axis);
     const int i = int(cfl_face % dims[0]), j = int((cfl_face / dims[0]) % dims[1]);

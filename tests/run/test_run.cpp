@@ -730,3 +730,22 @@ TEST_CASE("run: a particle that leaves a closed column through a wall stops the 
   CHECK(r.err.find("particle(s) left the closed column through a wall (particle ") != std::string::npos);
   CHECK(read_json(dir / "out" / "summary.json")["status"] == "failed");
 }
+
+TEST_CASE("run: a pressure solve too loose to keep the gas mass balance stops the run before the CFL guard") {
+  const fs::path dir = scratch("run_mass_balance");
+  const fs::path case_file = tiny_case(dir, 0.01);
+  const std::string fluid = R"(/fluid={"inlet": {"u_mf": 1, "u_over_umf": 2, "ramp_time": 0.001}, "cells": [4, 4, 20],
+                                       "pressure": {"tolerance": 0.1}})";
+  const Cli loose = cli({"run", case_file.string(), "--out", "loose", "--threads", "1", "--set", fluid}, dir);
+  INFO(loose.err);
+  CHECK(loose.status == 1);
+  CHECK(loose.err.find("the gas mass balance is off by") != std::string::npos);
+  CHECK(loose.err.find("tighten /fluid/pressure/tolerance (now 0.1)") != std::string::npos);
+  CHECK(loose.err.find("CFL") == std::string::npos);
+  // The default tolerance keeps it at round-off: the same case runs.
+  std::string tight = fluid;
+  tight.replace(tight.find("0.1}}"), 3, "1e-8");
+  const Cli ok = cli({"run", case_file.string(), "--out", "tight", "--threads", "1", "--set", tight}, dir);
+  INFO(ok.err);
+  CHECK(ok.status == 0);
+}
