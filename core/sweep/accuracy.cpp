@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <functional>
 #include <set>
 
@@ -12,6 +11,7 @@
 #include "common/text.hpp"
 #include "io/hdf5.hpp"
 #include "io/results.hpp"
+#include "sweep/table.hpp"
 
 namespace fluidbed::sweep {
 namespace {
@@ -317,15 +317,6 @@ std::vector<std::string> knobs(const PlannedRun& run, const std::vector<const Pl
   if (run.case_file != (seeds.empty() ? run.case_file : seeds.front()->case_file))
     out.insert(out.begin(), "case " + run.case_file.filename().string());
   return out;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
-  return buf;
 }
 
 }  // namespace

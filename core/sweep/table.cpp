@@ -95,6 +95,8 @@ std::string csv_field(const ojson& v) {
   return q + "\"";
 }
 
+}  // namespace
+
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -103,8 +105,6 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
   return buf;
 }
-
-}  // namespace
 
 ojson table_rows(const Sweep& sweep, const fs::path& out, const std::vector<RunOutcome>& outcomes) {
   ojson rows = ojson::array();

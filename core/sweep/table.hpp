@@ -14,6 +14,9 @@
 
 namespace fluidbed::sweep {
 
+//! "2026-12-17 20:17 UTC": when a table or report was written.
+std::string utc_now();
+
 //! One row per run, in sweep order; keys (in this order): run, case, group, u_over_umf, status
 //! (finished, failed, stopped, refused, not run), action (this invocation: ran, resumed, skipped,
 //! refused, interrupted, not run), exit_code, error, simulated_time_s, end_time_s, t95_s,
