@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <functional>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -479,6 +480,8 @@ void fill_default_from(json& value, const ojson& node, json& root) {
 }
 
 //! Keys with a plain default that `value` lacks, filled in (below objects that exist); their pointers into `filled`.
+//! A key whose absence meant other behaviour than its default (`absent_in_older_runs`, e.g. the open
+//! top before /domain/top) gets that value instead.
 void fill_absent_defaults(json& value, const ojson& node, const std::string& pointer,
                           std::vector<std::string>& filled) {
   if (!value.is_object() || !node.contains("properties")) return;
@@ -486,6 +489,9 @@ void fill_absent_defaults(json& value, const ojson& node, const std::string& poi
     const std::string at = pointer + "/" + key;
     if (value.contains(key)) {
       fill_absent_defaults(value[key], sub, at, filled);
+    } else if (sub.contains("absent_in_older_runs")) {  // the behaviour of the builds before the key
+      value[key] = json::parse(sub.at("absent_in_older_runs").dump());
+      filled.push_back(at);
     } else if (sub.contains("default") && !sub.at("default").is_object()) {
       value[key] = json::parse(sub.at("default").dump());
       filled.push_back(at);
@@ -652,6 +658,7 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
                  ": 'satellite' needs a rod axis; valid for spheres: auto, divided, centroid");
   }
   // The particle fits in the column.
+  bool column_fits = true;
   if (d && c.contains("domain") && c["domain"].contains("size") && c["domain"]["size"].is_array() &&
       c["domain"]["size"].size() == 3) {
     const double extent = shape == "spherocylinder" && length ? *length : *d;
@@ -660,6 +667,34 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       if (s.is_number() && s.get<double>() <= extent) {
         errors.add(v.where("/domain/size") + ": the column (" + shortest_text(s.get<double>()) + " m in " + "xyz"[i] +
                    ") must be larger than a particle (" + shortest_text(extent) + " m)");
+        column_fits = false;
+        break;
+      }
+    }
+  }
+  // The cells hold particles: unresolved CFD-DEM averages over cells larger than a particle. A cell
+  // narrower than the volume-equivalent diameter d_v holds less than one particle, so its deposited
+  // void fraction swings between 1 and the clip as a particle crosses it and the drag and pressure
+  // follow (the stress map's grid x 4: stopped much later by the CFL guard at 19 m/s). Only where the
+  // column fits a particle at all (else the error above says so).
+  if (d && column_fits && c.contains("fluid") && c["fluid"].is_object() && c["fluid"].contains("cells") &&
+      c["fluid"]["cells"].is_array() && c["fluid"]["cells"].size() == 3 && c.contains("domain") &&
+      c["domain"].contains("size") && c["domain"]["size"].is_array() && c["domain"]["size"].size() == 3) {
+    const double rod = shape == "spherocylinder" && length ? *length - *d : 0.0;  // cylinder length
+    const double volume = std::numbers::pi * (*d * *d * rod / 4.0 + *d * *d * *d / 6.0);
+    const double d_v = std::cbrt(6.0 * volume / std::numbers::pi);
+    for (int a = 0; a < 3; ++a) {
+      const auto& n = c["fluid"]["cells"][a];
+      const auto& L = c["domain"]["size"][a];
+      if (!n.is_number_integer() || n.get<std::int64_t>() < 1 || !L.is_number() || !(L.get<double>() > 0)) continue;
+      const double h = L.get<double>() / n.get<double>();
+      if (h < d_v) {
+        errors.add(v.where("/fluid/cells") + ": cells of " + shortest_text(mm(h)) + " mm in " + "xyz"[a] +
+                   " are narrower than a particle (volume-equivalent diameter " + shortest_text(mm(d_v)) +
+                   " mm): the void fraction of a cell that holds less than one particle swings between 1 and the "
+                   "clip, and the drag closures average over several particles; use at most " +
+                   std::to_string(static_cast<std::int64_t>(std::floor(L.get<double>() / d_v))) + " cells in " +
+                   "xyz"[a]);
         break;
       }
     }

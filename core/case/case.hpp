@@ -93,7 +93,9 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& name)
 
 //! A stored merged case (a results folder's case.json) completed with the defaults of keys that a
 //! later schema added (e.g. /contact/max_overlap), so that a run started by an earlier build
-//! resumes; returns the pointers filled. Absent objects stay absent (a DEM-only case gets no fluid).
+//! resumes; returns the pointers filled. A key whose absence meant another behaviour than its
+//! default takes the schema's `absent_in_older_runs` value (/domain/top: "open"). Absent objects
+//! stay absent (a DEM-only case gets no fluid).
 std::vector<std::string> add_defaults_of_new_keys(nlohmann::json& merged);
 
 //! RFC 7386 merge patch of `patch` onto `target` (null in the patch removes the key).

@@ -279,10 +279,7 @@ SettleResult settle(const Parameters& params, const BedSpec& spec, ParticleStore
                      printf_g(r.time, 4) + " s (particle " + std::to_string(engine.statistics().deepest_overlap_id) +
                      "): contacts too soft to carry the bed; raise /contact/normal_stiffness (and lower "
                      "/time/dem_step to keep 10 steps per contact)" +
-                     (params.contact.restitution < 0.3
-                          ? ", or raise /contact/restitution (" + printf_g(params.contact.restitution) +
-                                ": beds this strongly damped sink, docs/stability.md)"
-                          : std::string()) +
+                     strong_damping_hint(params.contact, engine.contact_times()) +
                      "; the limit is /contact/max_overlap = " + printf_g(params.contact.max_overlap));
     if (r.time >= next_log - 1e-12) {
       spdlog::info(

@@ -1,11 +1,13 @@
 #include "dem/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 
 #include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace fluidbed::dem {
 
@@ -87,31 +89,65 @@ ContactLaws make_contact_laws(const ContactParameters& c, const ParticleStore& s
 }
 
 namespace {
-ContactTime contact_time(std::string kind, double k, double gamma, double m_eff, double dt) {
-  const double omega2 = k / m_eff - std::pow(gamma / (2.0 * m_eff), 2);
+//! The explicit spring-dashpot m x'' + gamma x' + k x = 0 as velocity Verlet steps it (the dashpot
+//! sees the half-step velocity) has the amplification matrix [[1 - a^2, dt (1 - b)], [-a^2/dt, 1 - b]]
+//! with a = omega dt, b = 2 zeta a; its Jury conditions hold while a < 2 (sqrt(1 + zeta^2) - zeta)
+//! (docs/stability.md). The damping number is a over that limit: above 1 the contact's oscillation
+//! grows, whatever the steps per contact (the limit is 0.29 at zeta = 3.4, where t_c / dt > 40).
+double damping_number(double k, double gamma, double m, double dt) {
+  const double omega = std::sqrt(k / m), zeta = gamma / (2.0 * std::sqrt(k * m));
+  return omega * dt / (2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta));
+}
+
+//! One contact kind: the normal spring (effective mass m_eff) and the sticking tangential spring,
+//! whose effective mass m_t also counts the spin the tangential force drives
+//! (1/m_t = 1/m_eff + sum R^2/I over the two bodies; a sphere pair: m_t = m/7).
+ContactTime contact_time(std::string kind, const ContactLaw& law, double m_eff, double m_t, double dt) {
+  const double omega2 = law.kn / m_eff - std::pow(law.gamma_n / (2.0 * m_eff), 2);
   const double tc = omega2 > 0 ? std::numbers::pi / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
-  return {std::move(kind), m_eff, tc, tc / dt};
+  const double normal = damping_number(law.kn, law.gamma_n, m_eff, dt);
+  const double tangential = law.kt > 0.0 ? damping_number(law.kt, law.gamma_t, m_t, dt) : 0.0;
+  return {
+      std::move(kind), m_eff, tc, tc / dt, std::max(normal, tangential), tangential > normal ? "tangential" : "normal"};
 }
 }  // namespace
 
 std::vector<ContactTime> contact_times(const Parameters& params, const ParticleStore& store) {
   const ContactLaws laws = make_contact_laws(params.contact, store);
-  const double m = store.mass, dt = params.dt;
+  const double m = store.mass, R = store.shape.radius(), dt = params.dt;
+  // the tangential compliance a body adds by spinning under a force at lever arm R
+  const double spin = R * R / store.inertia_axial;
   std::vector<ContactTime> times;
   if (!store.shape.is_rod()) {
-    times.push_back(contact_time("sphere-sphere", laws.pair.kn, laws.pair.gamma_n, laws.pair.m_eff, dt));
-    times.push_back(contact_time("sphere-wall", laws.wall.kn, laws.wall.gamma_n, laws.wall.m_eff, dt));
+    times.push_back(contact_time("sphere-sphere", laws.pair, laws.pair.m_eff, 1.0 / (2.0 / m + 2.0 * spin), dt));
+    times.push_back(contact_time("sphere-wall", laws.wall, laws.wall.m_eff, 1.0 / (1.0 / m + spin), dt));
     return times;
   }
   // Rods: a normal force at a tip (lever arm a normal to the axis) also turns the rod, so the mass
   // the spring sees is 1/m* = 1/m + a^2/I_t. A rod lying flat on a wall rests on two cap contacts.
-  const double a = store.shape.half_segment();
-  const double m_tip = 1.0 / (1.0 / m + a * a / store.inertia_transverse);
-  times.push_back(contact_time("rod side-side", laws.pair.kn, laws.pair.gamma_n, laws.pair.m_eff, dt));
-  times.push_back(contact_time("rod tip-tip", laws.pair.kn, laws.pair.gamma_n, 0.5 * m_tip, dt));
-  times.push_back(contact_time("rod tip-wall", laws.wall.kn, laws.wall.gamma_n, m_tip, dt));
-  times.push_back(contact_time("rod flat on wall (two caps)", laws.wall.kn, laws.wall.gamma_n, 0.5 * m, dt));
+  // Tangentially, the slip across the axis spins the rod about it (R^2/I_a) and, at a tip, also
+  // turns it (a^2/I_t).
+  const double a = store.shape.half_segment(), turn = a * a / store.inertia_transverse;
+  const double m_tip = 1.0 / (1.0 / m + turn);
+  const double side_t = 1.0 / m + spin, tip_t = 1.0 / m + spin + turn;
+  times.push_back(contact_time("rod side-side", laws.pair, laws.pair.m_eff, 0.5 / side_t, dt));
+  times.push_back(contact_time("rod tip-tip", laws.pair, 0.5 * m_tip, 0.5 / tip_t, dt));
+  times.push_back(contact_time("rod tip-wall", laws.wall, m_tip, 1.0 / tip_t, dt));
+  times.push_back(contact_time("rod flat on wall (two caps)", laws.wall, 0.5 * m, 0.5 / side_t, dt));
   return times;
+}
+
+double largest_damping_number(const std::vector<ContactTime>& times) {
+  double d = 0.0;
+  for (const auto& t : times) d = std::max(d, t.damping_number);
+  return d;
+}
+
+std::string strong_damping_hint(const ContactParameters& contact, const std::vector<ContactTime>& times) {
+  if (!(contact.restitution < 0.3)) return {};
+  return ", or raise /contact/restitution (" + printf_g(contact.restitution) + "; damping number " +
+         printf_g(largest_damping_number(times), 2) +
+         " of the explicit step's limit 1: beds this strongly damped sink, docs/stability.md)";
 }
 
 std::vector<ContactTime> check_time_step(const Parameters& params, const ParticleStore& store, double min_steps) {
@@ -127,6 +163,22 @@ std::vector<ContactTime> check_time_step(const Parameters& params, const Particl
                   params.dt, worst->kind.c_str(), worst->duration, worst->m_eff, params.contact.normal_stiffness,
                   worst->steps, min_steps, worst->duration / min_steps);
     throw InputError(std::string(text));
+  }
+  const ContactTime* damped = &times.front();
+  for (const auto& t : times)
+    if (t.damping_number > damped->damping_number) damped = &t;
+  if (damped->damping_number > 1.0) {
+    const bool tangential = damped->damping_mode == "tangential";
+    throw InputError(
+        "/contact/restitution: the " + damped->damping_mode + " dashpot of a " + damped->kind +
+        " contact is too strong for the explicit DEM step: damping number omega dt / (2 (sqrt(1 + zeta^2) - zeta)) = " +
+        printf_g(damped->damping_number, 3) + " > 1 at /time/dem_step = " + printf_g(params.dt) + " s (restitution " +
+        printf_g(params.contact.restitution) +
+        (tangential ? ", tangential damping " + printf_g(params.contact.tangential_damping_ratio) + " x the normal"
+                    : std::string()) +
+        "), so its oscillation grows; raise /contact/restitution" +
+        (tangential ? std::string(" or lower /contact/tangential_damping_ratio") : std::string()) +
+        ", or use a step <= " + printf_g(params.dt / damped->damping_number, 3) + " s");
   }
   return times;
 }

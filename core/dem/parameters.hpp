@@ -88,11 +88,23 @@ struct ContactTime {
   double m_eff = 0;     //!< [kg]
   double duration = 0;  //!< t_c [s] (infinite when overdamped)
   double steps = 0;     //!< t_c / dt
+  //! omega dt over the explicit dashpot's stability limit 2 (sqrt(1 + zeta^2) - zeta), the larger
+  //! of the normal and the tangential spring-dashpot; above 1 the contact's oscillation grows.
+  double damping_number = 0;
+  std::string damping_mode;  //!< "normal" or "tangential": which one gives damping_number
 };
 std::vector<ContactTime> contact_times(const Parameters& params, const ParticleStore& store);
 
+//! The largest damping number of `times` (0 if none).
+double largest_damping_number(const std::vector<ContactTime>& times);
+
+//! The overlap monitors' hint for strongly damped contacts (e < 0.3; empty otherwise): ", or raise
+//! /contact/restitution (e; damping number D of the explicit limit 1: ...)".
+std::string strong_damping_hint(const ContactParameters& contact, const std::vector<ContactTime>& times);
+
 //! Refuses (InputError with the numbers) a DEM step that resolves some contact in fewer than
-//! `min_steps` steps. Returns the contact times for logging.
+//! `min_steps` steps, or whose damping number exceeds 1 (a dashpot too strong for the explicit
+//! step). Returns the contact times for logging.
 std::vector<ContactTime> check_time_step(const Parameters& params, const ParticleStore& store, double min_steps = 10.0);
 
 }  // namespace fluidbed::dem

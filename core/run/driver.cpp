@@ -221,6 +221,9 @@ class DemStepper {
   double kinetic_energy() const { return engine_ ? engine_->kinetic_energy() : 0.0; }
   double max_speed() const { return engine_ ? engine_->max_speed() : 0.0; }
   const dem::Statistics& statistics() const { return engine_ ? engine_->statistics() : empty_; }
+  std::vector<dem::ContactTime> contact_times() const {
+    return engine_ ? engine_->contact_times() : std::vector<dem::ContactTime>{};
+  }
   void reset_deepest_overlap() {
     if (engine_) engine_->reset_deepest_overlap();
   }
@@ -336,6 +339,10 @@ class Simulation {
   void declare_series() {
     io::Series& s = out_.series();
     s.add_column("kinetic_energy", "J");
+    if (stages_.empty())  // DEM-only: the energy monitor's column
+      s.add_column("mechanical_energy", "J", 1,
+                   "kinetic + gravitational potential energy (-sum m g.x); without gas it never rises above its "
+                   "value at t = 0");
     s.add_column("max_speed", "m/s");
     s.add_column("bed_height", "m");
     s.add_column("particles_outside", "1");
@@ -525,9 +532,7 @@ class Simulation {
     std::string remedy = "raise /contact/normal_stiffness (and lower /time/dem_step to keep 10 steps per contact)";
     remedy += stages_.empty() ? " or lower the impact speeds (gravity, initial velocities)"
                               : " or lower /fluid/inlet/u_over_umf";
-    if (params_.contact.restitution < 0.3)  // the stress map: strongly damped beds sink into themselves
-      remedy += ", or raise /contact/restitution (" + printf_g(params_.contact.restitution) +
-                ": beds this strongly damped sink, docs/stability.md)";
+    remedy += dem::strong_damping_hint(params_.contact, dem_.contact_times());  // the stress map: they sink
     throw RunError("largest overlap " + printf_g(100.0 * ratio, 3) + " % of d at t = " + printf_g(t, 6) +
                    " s (particle " + std::to_string(st.deepest_overlap_id) +
                    "): contacts too soft for these impacts; " + remedy +
@@ -629,6 +634,8 @@ class Simulation {
     io::Series& s = out_.series();
     s.begin(t);
     s.set("kinetic_energy", ke);
+    const double energy = stages_.empty() ? ke + potential_energy() : 0.0;
+    if (stages_.empty()) s.set("mechanical_energy", energy);
     s.set("max_speed", dem_.max_speed());
     s.set("bed_height", analysis::bed_height(store_.position));
     const std::int64_t outside = count_outside();
@@ -667,7 +674,41 @@ class Simulation {
     s.set("wall_time_checkpoint", total.checkpoint);
     for (const auto& [name, t] : total.coupling) s.set("wall_time_" + name, t);
     s.commit();
-    if (outside > 0 && params_.closed_top) throw_left_column(t, outside);  // after the sample: the series shows it
+    // after the sample: the series shows it
+    if (outside > 0 && params_.closed_top) throw_left_column(t, outside);
+    if (stages_.empty()) watch_energy(t, energy);
+  }
+
+  //! -sum m g.x [J]: the gravitational potential energy, zero at the origin.
+  double potential_energy() const {
+    double sum = 0.0;
+    for (const auto& x : store_.position) sum += dot(params_.gravity, x);
+    return -store_.mass * sum;
+  }
+
+  //! The DEM energy monitor (docs/stability.md): without gas, walls at rest and a dissipative contact
+  //! law, kinetic + potential + elastic energy only falls, so the first two never rise above their
+  //! sum at t = 0 (plus the small elastic energy of the initial overlaps). More than 1 % of
+  //! M |g| L_z plus the initial kinetic energy above it is energy the explicit step created.
+  void watch_energy(double t, double energy) const {
+    const io::Series& series = out_.series();
+    const std::vector<double>& e = series.values("mechanical_energy");
+    std::size_t first = 0;  // a run resumed from an older build has NaN before its resume
+    while (first < e.size() && !std::isfinite(e[first])) ++first;
+    if (first >= e.size()) return;
+    const double weight = store_.mass * static_cast<double>(store_.size()) * norm(params_.gravity);
+    const double scale = weight * params_.domain.z + series.values("kinetic_energy")[first];
+    const double rise = energy - e[first];
+    if (!(rise > 0.01 * scale)) return;
+    throw RunError("t = " + printf_g(t) + " s: the particles' energy (kinetic + potential) is " + printf_g(rise, 3) +
+                   " J above its value at t = " + printf_g(series.time()[first]) + " s (" +
+                   printf_g(100.0 * rise / scale, 3) +
+                   " % of M g L_z plus the kinetic energy then), but without gas the contacts only dissipate "
+                   "energy: either the initial state stored it in overlaps (initial overlaps up to " +
+                   printf_g(100.0 * series.values("max_overlap_over_d")[first], 2) +
+                   " % of d; insert the particles apart) or the explicit DEM step is creating it (lower "
+                   "/time/dem_step, now " +
+                   printf_g(params_.dt) + " s)");
   }
 
   void snapshot() {

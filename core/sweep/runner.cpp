@@ -81,6 +81,7 @@ std::vector<std::string> case_differences(const fs::path& dir, const nlohmann::j
   }
   const std::string bed = "/particles/initial/file";
   nlohmann::json a = stored, b = planned;
+  add_defaults_of_new_keys(a);  // as `fluidbed run --resume` completes a case from an earlier build
   const nlohmann::json::json_pointer bed_ptr(bed);
   if (a.contains(bed_ptr) && b.contains(bed_ptr)) b[bed_ptr] = a[bed_ptr];
   // Checkpointing by wall time does not change the results (the driver checkpoints only where a

@@ -521,6 +521,19 @@ TEST_CASE("compare: a folder of another case is refused, a run stopped before it
   CHECK_THAT(d.out, Catch::Contains("t_0.4  case t  U/U_mf -  skip (finished)"));
   CHECK_THAT(d.out, Catch::Contains("t_-1  case t  U/U_mf -  invalid: --set: /contact/friction: "));
   CHECK_FALSE(fs::exists(out / "runs" / "t_-1"));
+
+  // A folder that an earlier build wrote, without a key added since, is the same case where the
+  // key's default is what that build did (as `fluidbed run --resume` completes it), and another
+  // case where it is not: before /domain/top the column was open.
+  json older = read_json(out / "runs" / "t_0.4" / "case.json");
+  older["contact"].erase("max_overlap");
+  write(out / "runs" / "t_0.4" / "case.json", older.dump(2));
+  CHECK_THAT(run_fluidbed({"compare", "dry.json", "--dry-run"}, dir).out,
+             Catch::Contains("t_0.4  case t  U/U_mf -  skip (finished)"));
+  older["domain"].erase("top");
+  write(out / "runs" / "t_0.4" / "case.json", older.dump(2));
+  CHECK_THAT(run_fluidbed({"compare", "dry.json", "--dry-run"}, dir).out,
+             Catch::Contains("differs at /domain/top (folder: \"open\", sweep: \"wall\")"));
 }
 
 // ------------------------------------------------------------------------------ plots

@@ -2,6 +2,7 @@
 // determinism with 2 threads, bit-identical resume from an exported state, case reading.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <random>
 
 #include "common/errors.hpp"
+#include "dem/contact_kernels.hpp"
 #include "dem/segments.hpp"
 #include "helpers.hpp"
 #include "particles/case_reader.hpp"
@@ -131,6 +133,104 @@ TEST_CASE("the time-step guard refuses fewer than 10 steps per contact, with the
   ParticleStore sp = make_store(ar1(), kDensity, 1);
   CHECK(contact_times(p, sp)[0].steps == Approx(19.91).epsilon(1e-3));
   CHECK(contact_times(p, sp)[1].steps == Approx(28.16).epsilon(1e-3));
+}
+
+namespace {
+//! A sphere resting on the floor at a fixed overlap, sticking, with a small tangential velocity:
+//! its tangential spring-dashpot and spin stepped as the engine steps them (velocity Verlet, the
+//! force from the half-step velocity, contact_response on the wall law). Returns the largest
+//! contact-point slip speed of the last 100 of `steps` steps over the initial one.
+double tangential_growth(const Parameters& p, const ParticleStore& s, int steps) {
+  const ContactLaw law = make_contact_laws(p.contact, s).wall;
+  const double m = s.mass, I = s.inertia_axial, R = s.shape.radius(), h = p.dt;
+  const Vec3 n{0, 0, -1};  // particle to wall
+  const double delta = 1e-4, v0 = 1e-5;
+  double v = v0, w = 0.0, a = 0.0, alpha = 0.0, largest = 0.0;  // x velocity, y spin, their rates
+  Vec3 shear{}, roll{};
+  for (int k = 0; k < steps; ++k) {
+    v += 0.5 * h * a;
+    w += 0.5 * h * alpha;
+    Vec3 f, torque_roll;
+    contact_response<RollingModel::none, true>(law, h, false, n, delta, Vec3{v - R * w, 0, 0}, Vec3{0, w, 0}, shear,
+                                               roll, f, torque_roll);
+    a = f.x / m;
+    alpha = -R * f.x / I;  // torque (-R z) x F
+    v += 0.5 * h * a;
+    w += 0.5 * h * alpha;
+    if (k >= steps - 100) largest = std::max(largest, std::abs(v - R * w));
+  }
+  return largest / v0;
+}
+
+//! The restitution at which the sphere-wall contact's damping number is `target` (bisection; the
+//! number rises as e falls).
+double restitution_for(Parameters p, const ParticleStore& s, double target) {
+  double lo = 1e-12, hi = 0.999;
+  for (int k = 0; k < 200; ++k) {
+    const double e = std::sqrt(lo * hi);
+    p.contact.restitution = p.contact.wall_restitution = e;
+    (contact_times(p, s)[1].damping_number > target ? lo : hi) = e;
+  }
+  return std::sqrt(lo * hi);
+}
+}  // namespace
+
+TEST_CASE("the damping guard refuses a dashpot too strong for the explicit step, where it really grows",
+          "[dem][guard]") {
+  ParticleStore s = make_store(ar1(), kDensity, 1);
+  Parameters p = quiet_parameters(5e-5);  // the demo's step and stiffness
+  p.contact.normal_stiffness = 2000.0;
+  p.contact.wall_friction = 100.0;  // the harness's contact sticks
+  // The number by hand: a sphere pair's tangential mass m/7 (spin included), k_t = 2/7 k_n,
+  // gamma_t = gamma_n = 2 zeta sqrt(k_n m/2), so zeta_t = 3.5 zeta and omega_t = omega_n.
+  {
+    const double m = s.mass, zeta = damping_ratio(0.43), kt = 2.0 / 7.0 * 2000.0, mt = m / 7.0;
+    const double zeta_t = 2.0 * zeta * std::sqrt(2000.0 * 0.5 * m) / (2.0 * std::sqrt(kt * mt));
+    CHECK(zeta_t == Approx(3.5 * zeta).epsilon(1e-12));
+    const double expected = std::sqrt(kt / mt) * 5e-5 / (2.0 * (std::sqrt(1.0 + zeta_t * zeta_t) - zeta_t));
+    const ContactTime pair = contact_times(p, s)[0];
+    CHECK(pair.damping_mode == "tangential");
+    CHECK(pair.damping_number == Approx(expected).epsilon(1e-12));
+    record("damping number, demo sphere-sphere at e = 0.43", pair.damping_number, "tangential, limit 1");
+  }
+  // The limit is where the stepped contact turns unstable: below it the slip dies out, above it
+  // grows (a step of 1e-4 s, where the sphere-wall number reaches 1.5 as e -> 0).
+  for (const double target : {0.9, 1.1}) {
+    Parameters q = p;
+    q.dt = 1e-4;
+    q.contact.restitution = q.contact.wall_restitution = restitution_for(q, s, target);
+    REQUIRE(contact_times(q, s)[1].damping_number == Approx(target).epsilon(1e-6));
+    REQUIRE(contact_times(q, s)[1].damping_mode == "tangential");
+    const double growth = tangential_growth(q, s, 2000);
+    INFO("damping number " << target << ", restitution " << q.contact.restitution << ": slip x " << growth);
+    if (target < 1.0)
+      CHECK(growth < 0.1);
+    else
+      CHECK(growth > 1e3);
+  }
+  // The guard: restitution 1e-6 at the demo's step (the stress map's blow-up while settling).
+  p.contact.restitution = p.contact.wall_restitution = 1e-6;
+  try {
+    Engine engine(p, s);
+    FAIL("no InputError");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    INFO(m);
+    CHECK(m.find("/contact/restitution") == 0);
+    CHECK(m.find("tangential dashpot") != std::string::npos);
+    CHECK(m.find("damping number") != std::string::npos);
+    CHECK(m.find("/contact/tangential_damping_ratio") != std::string::npos);
+    CHECK(m.find("step <=") != std::string::npos);
+  }
+  // The study's settings are far from it (k_n 15000 N/m, 1e-5 s, e = 0.43), spheres and rods.
+  for (const Shape& shape : {ar1(), ar4()}) {
+    const ParticleStore t = make_store(shape, kDensity, 1);
+    double worst = 0.0;
+    for (const auto& c : check_time_step(quiet_parameters(1e-5), t)) worst = std::max(worst, c.damping_number);
+    record(shape.is_rod() ? "largest damping number, AR-4 study" : "largest damping number, AR-1 study", worst,
+           "limit 1");
+    CHECK(worst < 0.5);
+  }
 }
 
 TEST_CASE("NaN in the state is reported with the step and the particle id", "[dem][guard]") {

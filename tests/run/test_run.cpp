@@ -656,6 +656,48 @@ TEST_CASE("run: a case that cannot fit in memory and an unstable explicit viscou
   CHECK(air.status == 0);
 }
 
+TEST_CASE("run: cells narrower than a particle are refused, naming the largest grid that holds one") {
+  const fs::path dir = scratch("run_cells");
+  const fs::path case_file = tiny_case(dir);
+  const auto with_cells = [&](const std::string& cells) {
+    return cli({"check", case_file.string(), "--set",
+                R"(/fluid={"inlet": {"u_mf": 1, "u_over_umf": 2}, "cells": )" + cells + "}"},
+               dir);
+  };
+  const Cli fine = with_cells("[4, 4, 60]");  // 5 mm cells in z, the spheres 5.3 mm
+  INFO(fine.err);
+  CHECK(fine.status == 2);
+  CHECK(fine.err.find("/fluid/cells: cells of 5 mm in z are narrower than a particle (volume-equivalent diameter "
+                      "5.3 mm)") != std::string::npos);
+  CHECK(fine.err.find("use at most 56 cells in z") != std::string::npos);
+  CHECK(with_cells("[4, 4, 56]").status == 0);
+}
+
+TEST_CASE("run: the DEM energy monitor stops a DEM-only run whose particles gain energy") {
+  const fs::path dir = scratch("run_energy");
+  const fs::path case_file = tiny_case(dir);
+  // Two spheres at rest overlapping by 20 % of d (below the overlap monitor's 25 %) in zero
+  // gravity, and one drifting: the released spring energy is 30 times the initial kinetic energy.
+  const std::string list = R"([{"position": [0.026, 0.026, 0.1]}, {"position": [0.03024, 0.026, 0.1]},
+                               {"position": [0.01, 0.01, 0.2], "velocity": [0.05, 0, 0], "colour": 1}])";
+  const Cli burst = cli({"run", case_file.string(), "--out", "burst", "--threads", "1", "--set", "/gravity=[0,0,0]",
+                         "--set", "/particles/count=3", "--set", R"(/particles/initial={"list": )" + list + "}"},
+                        dir);
+  INFO(burst.err);
+  CHECK(burst.status == 1);
+  CHECK(burst.err.find("the particles' energy (kinetic + potential) is ") != std::string::npos);
+  CHECK(burst.err.find("above its value at t = 0 s") != std::string::npos);
+  CHECK(burst.err.find("initial overlaps up to 20 % of d") != std::string::npos);
+  // The same spheres apart: the run ends normally.
+  const std::string apart = R"([{"position": [0.016, 0.026, 0.1]}, {"position": [0.036, 0.026, 0.1]},
+                               {"position": [0.01, 0.01, 0.2], "velocity": [0.05, 0, 0], "colour": 1}])";
+  const Cli calm = cli({"run", case_file.string(), "--out", "calm", "--threads", "1", "--set", "/gravity=[0,0,0]",
+                        "--set", "/particles/count=3", "--set", R"(/particles/initial={"list": )" + apart + "}"},
+                       dir);
+  INFO(calm.err);
+  CHECK(calm.status == 0);
+}
+
 TEST_CASE("run: a run started by a build without a newer case key or series column resumes, NaN before") {
   const fs::path dir = scratch("run_older");
   const fs::path case_file = tiny_case(dir, 0.04);
