@@ -352,7 +352,7 @@ TEST_CASE("cross-field rules") {
   CHECK(errors_of(dir.write("ok.json", m.dump())).empty());
 }
 
-TEST_CASE("the initial state: one source; a bed file to generate need not exist, one to load must") {
+TEST_CASE("the initial state: one source, a bed file to generate need not exist, one to load must") {
   TempDir dir("initial");
   json m = minimal_case();
   m["particles"]["initial"] = {{"file", "beds/bed.h5"}, {"generate", json::object()}};
@@ -401,7 +401,7 @@ TEST_CASE("a path is relative to the file that set it") {
         fs::current_path() / "x/c.h5");
 }
 
-TEST_CASE("overrides (--set): JSON when it parses, else a string; null removes; errors name the override") {
+TEST_CASE("overrides (--set): JSON when it parses, else a string, null removes, errors name the override") {
   TempDir dir("set");
   const std::string f = dir.write("s.json", minimal_case().dump());
   const Case c = load_case(f, {"/fluid/inlet/u_over_umf=2.9", "/description=a sweep point", "/fluid/cells=[5,5,35]",

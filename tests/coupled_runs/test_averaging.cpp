@@ -124,7 +124,7 @@ TEST_CASE("averaging: a crash after a checkpoint, then --resume, continues the m
   CHECK(sa["averaging"]["samples"] == 16);
 }
 
-TEST_CASE("averaging: start and interval must fall on fluid steps; a DEM-only case has none") {
+TEST_CASE("averaging: start and interval must fall on fluid steps, a DEM-only case has none") {
   log::init("warn");
   const fs::path dir = scratch("averaging_input");
   const fs::path case_file = small_bed_case(dir, 81, 0.002);
