@@ -12,3 +12,13 @@ add_test(NAME compare_long:accuracy_demo
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/accuracy_demo)
 set_tests_properties(compare_long:accuracy_demo PROPERTIES LABELS "compare;long" TIMEOUT 2400
                      ENVIRONMENT "FLUIDBED_PLUGIN_PATH=${FLUIDBED_BUILD_PLUGIN_DIR}")
+
+# The full-size stability map of the paper's AR-1 case (32,500 spheres, every knob, 0.8 s per
+# variant at 2.9 U_mf; each variant that changes the bed settles a full bed): no variant may be
+# unstable (exit 0 of fluidbed stress). Label long: hours on 2 cores (docs/stability.md).
+add_test(NAME compare_long:stress_ar1_full_size
+         COMMAND $<TARGET_FILE:fluidbed> stress ${PROJECT_SOURCE_DIR}/cases/mema2020/ar1.json
+                 --set /fluid/inlet/u_over_umf=2.9 --max-particles 32500 --time 0.8 --jobs 2 --timeout 7200
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/stress_ar1_full_size)
+set_tests_properties(compare_long:stress_ar1_full_size PROPERTIES LABELS "compare;long" TIMEOUT 43200
+                     ENVIRONMENT "FLUIDBED_PLUGIN_PATH=${FLUIDBED_BUILD_PLUGIN_DIR}")
