@@ -636,7 +636,8 @@ class Simulation {
     s.set("kinetic_energy", ke);
     const double energy = stages_.empty() ? ke + potential_energy() : 0.0;
     if (stages_.empty()) s.set("mechanical_energy", energy);
-    s.set("max_speed", dem_.max_speed());
+    const double max_speed = dem_.max_speed();
+    s.set("max_speed", max_speed);
     s.set("bed_height", analysis::bed_height(store_.position));
     const std::int64_t outside = count_outside();
     s.set("particles_outside", static_cast<double>(outside));
@@ -676,7 +677,24 @@ class Simulation {
     s.commit();
     // after the sample: the series shows it
     if (outside > 0 && params_.closed_top) throw_left_column(t, outside);
+    watch_speed(t, max_speed);
     if (stages_.empty()) watch_energy(t, energy);
+  }
+
+  //! The speed monitor (docs/stability.md): a particle that moves /contact/max_overlap of d in one
+  //! DEM step can go from no contact to beyond the overlap limit within a step, before any spring
+  //! acts; at the study's settings that is 132 m/s, far above any bubbling bed (a few m/s).
+  void watch_speed(double t, double max_speed) const {
+    const double limit = overlap_limit_ * diameter_ / params_.dt;
+    if (!(max_speed > limit)) return;
+    std::size_t fastest = 0;
+    for (std::size_t i = 1; i < store_.size(); ++i)
+      if (norm2(store_.velocity[i]) > norm2(store_.velocity[fastest])) fastest = i;
+    throw RunError("t = " + printf_g(t) + " s: particle " + std::to_string(store_.id[fastest]) + " moves at " +
+                   printf_g(max_speed, 3) + " m/s, " + printf_g(100.0 * max_speed * params_.dt / diameter_, 3) +
+                   " % of d in one DEM step: faster than the contacts can stop it within /contact/max_overlap = " +
+                   printf_g(overlap_limit_) + " (at most " + printf_g(limit, 3) + " m/s); lower /time/dem_step" +
+                   (stages_.empty() ? std::string(" or the initial velocities") : " or /fluid/inlet/u_over_umf"));
   }
 
   //! -sum m g.x [J]: the gravitational potential energy, zero at the origin.

@@ -673,7 +673,7 @@ TEST_CASE("run: cells narrower than a particle are refused, naming the largest g
   CHECK(with_cells("[4, 4, 56]").status == 0);
 }
 
-TEST_CASE("run: the DEM energy monitor stops a DEM-only run whose particles gain energy") {
+TEST_CASE("run: the DEM energy and speed monitors stop a DEM-only run whose particles gain energy or fly") {
   const fs::path dir = scratch("run_energy");
   const fs::path case_file = tiny_case(dir);
   // Two spheres at rest overlapping by 20 % of d (below the overlap monitor's 25 %) in zero
@@ -688,6 +688,16 @@ TEST_CASE("run: the DEM energy monitor stops a DEM-only run whose particles gain
   CHECK(burst.err.find("the particles' energy (kinetic + potential) is ") != std::string::npos);
   CHECK(burst.err.find("above its value at t = 0 s") != std::string::npos);
   CHECK(burst.err.find("initial overlaps up to 20 % of d") != std::string::npos);
+  // A sphere thrown at 200 m/s: 38 % of d per 1e-5 s step, beyond the overlap limit of 25 %.
+  const std::string thrown = R"([{"position": [0.016, 0.026, 0.1], "velocity": [0, 0, 200]},
+                               {"position": [0.01, 0.01, 0.2], "colour": 1}])";
+  const Cli fast = cli({"run", case_file.string(), "--out", "fast", "--threads", "1", "--set", "/gravity=[0,0,0]",
+                        "--set", "/particles/count=2", "--set", R"(/particles/initial={"list": )" + thrown + "}"},
+                       dir);
+  INFO(fast.err);
+  CHECK(fast.status == 1);
+  CHECK(fast.err.find("t = 0 s: particle 0 moves at 200 m/s, 37.7 % of d in one DEM step") != std::string::npos);
+  CHECK(fast.err.find("(at most 132 m/s); lower /time/dem_step or the initial velocities") != std::string::npos);
   // The same spheres apart: the run ends normally.
   const std::string apart = R"([{"position": [0.016, 0.026, 0.1]}, {"position": [0.036, 0.026, 0.1]},
                                {"position": [0.01, 0.01, 0.2], "velocity": [0.05, 0, 0], "colour": 1}])";
