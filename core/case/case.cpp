@@ -601,9 +601,9 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
         errors.add(v.where("/fluid/viscosity") +
                    ": the explicit viscous stress is unstable: viscous number nu dt "
                    "[(4/3)/h^2 + ...] = " +
-                   shortest_text(number) + " > 1/2 (nu = " + shortest_text(*mu / *rho) +
+                   printf_g(number, 3) + " > 1/2 (nu = " + printf_g(*mu / *rho, 3) +
                    " m^2/s, dt = " + shortest_text(*cfd) + " s); lower /fluid/viscosity or /time/cfd_step (below " +
-                   shortest_text(0.5 / (*mu / *rho * worst)) + " s), or use fewer /fluid/cells");
+                   printf_g(0.5 / (*mu / *rho * worst), 3) + " s), or use fewer /fluid/cells");
     }
   }
   // The inlet schedule: finite times from 0, strictly increasing; fractions of U0 >= 0.
@@ -689,8 +689,8 @@ void check_cross_fields(const json& c, const Validator& v, ErrorList& errors,
       if (!n.is_number_integer() || n.get<std::int64_t>() < 1 || !L.is_number() || !(L.get<double>() > 0)) continue;
       const double h = L.get<double>() / n.get<double>();
       if (h < d_v) {
-        errors.add(v.where("/fluid/cells") + ": cells of " + shortest_text(mm(h)) + " mm in " + "xyz"[a] +
-                   " are narrower than a particle (volume-equivalent diameter " + shortest_text(mm(d_v)) +
+        errors.add(v.where("/fluid/cells") + ": cells of " + printf_g(mm(h), 3) + " mm in " + "xyz"[a] +
+                   " are narrower than a particle (volume-equivalent diameter " + printf_g(mm(d_v), 3) +
                    " mm): the void fraction of a cell that holds less than one particle swings between 1 and the "
                    "clip, and the drag closures average over several particles; use at most " +
                    std::to_string(static_cast<std::int64_t>(std::floor(L.get<double>() / d_v))) + " cells in " +
