@@ -137,16 +137,16 @@ std::vector<ContactTime> contact_times(const Parameters& params, const ParticleS
   return times;
 }
 
-double largest_damping_number(const std::vector<ContactTime>& times) {
-  double d = 0.0;
-  for (const auto& t : times) d = std::max(d, t.damping_number);
-  return d;
+const ContactTime& most_damped(const std::vector<ContactTime>& times) {
+  return *std::max_element(times.begin(), times.end(), [](const ContactTime& a, const ContactTime& b) {
+    return a.damping_number < b.damping_number;
+  });
 }
 
 std::string strong_damping_hint(const ContactParameters& contact, const std::vector<ContactTime>& times) {
-  if (!(contact.restitution < 0.3)) return {};
+  if (!(contact.restitution < 0.3) || times.empty()) return {};
   return ", or raise /contact/restitution (" + printf_g(contact.restitution) + "; damping number " +
-         printf_g(largest_damping_number(times), 2) +
+         printf_g(most_damped(times).damping_number, 2) +
          " of the explicit step's limit 1: beds this strongly damped sink, docs/stability.md)";
 }
 
@@ -164,9 +164,7 @@ std::vector<ContactTime> check_time_step(const Parameters& params, const Particl
                   worst->steps, min_steps, worst->duration / min_steps);
     throw InputError(std::string(text));
   }
-  const ContactTime* damped = &times.front();
-  for (const auto& t : times)
-    if (t.damping_number > damped->damping_number) damped = &t;
+  const ContactTime* damped = &most_damped(times);
   if (damped->damping_number > 1.0) {
     const bool tangential = damped->damping_mode == "tangential";
     throw InputError(

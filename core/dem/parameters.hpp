@@ -95,8 +95,8 @@ struct ContactTime {
 };
 std::vector<ContactTime> contact_times(const Parameters& params, const ParticleStore& store);
 
-//! The largest damping number of `times` (0 if none).
-double largest_damping_number(const std::vector<ContactTime>& times);
+//! The contact kind of `times` (not empty) with the largest damping number.
+const ContactTime& most_damped(const std::vector<ContactTime>& times);
 
 //! The overlap monitors' hint for strongly damped contacts (e < 0.3; empty otherwise): ", or raise
 //! /contact/restitution (e; damping number D of the explicit limit 1: ...)".

@@ -562,13 +562,8 @@ class Simulation {
 
   //! A closed column keeps every particle: one outside it went through a wall (docs/stability.md).
   [[noreturn]] void throw_left_column(double t, std::int64_t outside) const {
-    const Vec3 L = params_.domain;
     std::size_t i = 0;
-    while (i < store_.size()) {
-      const Vec3& p = store_.position[i];
-      if (p.x < 0.0 || p.x > L.x || p.y < 0.0 || p.y > L.y || p.z < 0.0 || p.z > L.z) break;
-      ++i;
-    }
+    while (i < store_.size() && !outside_column(store_.position[i])) ++i;
     const Vec3& p = store_.position[std::min(i, store_.size() - 1)];
     throw RunError("t = " + printf_g(t) + " s: " + std::to_string(outside) +
                    " particle(s) left the closed column through a wall (particle " +
@@ -578,11 +573,14 @@ class Simulation {
                    "/contact/max_overlap, or raise /contact/normal_stiffness");
   }
 
-  std::int64_t count_outside() const {
+  bool outside_column(const Vec3& p) const {
     const Vec3 L = params_.domain;
+    return p.x < 0.0 || p.x > L.x || p.y < 0.0 || p.y > L.y || p.z < 0.0 || p.z > L.z;
+  }
+
+  std::int64_t count_outside() const {
     std::int64_t n = 0;
-    for (const auto& p : store_.position)
-      n += (p.x < 0.0 || p.x > L.x || p.y < 0.0 || p.y > L.y || p.z < 0.0 || p.z > L.z) ? 1 : 0;
+    for (const auto& p : store_.position) n += outside_column(p) ? 1 : 0;
     return n;
   }
 

@@ -676,13 +676,17 @@ TEST_CASE("run: cells narrower than a particle are refused, naming the largest g
 TEST_CASE("run: the DEM energy and speed monitors stop a DEM-only run whose particles gain energy or fly") {
   const fs::path dir = scratch("run_energy");
   const fs::path case_file = tiny_case(dir);
+  // The tiny case with `count` explicit particles (a JSON list) in zero gravity, into folder `out`.
+  const auto run_list = [&](const char* out, int count, const std::string& list) {
+    return cli({"run", case_file.string(), "--out", out, "--threads", "1", "--set", "/gravity=[0,0,0]", "--set",
+                "/particles/count=" + std::to_string(count), "--set", R"(/particles/initial={"list": )" + list + "}"},
+               dir);
+  };
   // Two spheres at rest overlapping by 20 % of d (below the overlap monitor's 25 %) in zero
   // gravity, and one drifting: the released spring energy is 30 times the initial kinetic energy.
   const std::string list = R"([{"position": [0.026, 0.026, 0.1]}, {"position": [0.03024, 0.026, 0.1]},
                                {"position": [0.01, 0.01, 0.2], "velocity": [0.05, 0, 0], "colour": 1}])";
-  const Cli burst = cli({"run", case_file.string(), "--out", "burst", "--threads", "1", "--set", "/gravity=[0,0,0]",
-                         "--set", "/particles/count=3", "--set", R"(/particles/initial={"list": )" + list + "}"},
-                        dir);
+  const Cli burst = run_list("burst", 3, list);
   INFO(burst.err);
   CHECK(burst.status == 1);
   CHECK(burst.err.find("the particles' energy (kinetic + potential) is ") != std::string::npos);
@@ -691,9 +695,7 @@ TEST_CASE("run: the DEM energy and speed monitors stop a DEM-only run whose part
   // A sphere thrown at 200 m/s: 38 % of d per 1e-5 s step, beyond the overlap limit of 25 %.
   const std::string thrown = R"([{"position": [0.016, 0.026, 0.1], "velocity": [0, 0, 200]},
                                {"position": [0.01, 0.01, 0.2], "colour": 1}])";
-  const Cli fast = cli({"run", case_file.string(), "--out", "fast", "--threads", "1", "--set", "/gravity=[0,0,0]",
-                        "--set", "/particles/count=2", "--set", R"(/particles/initial={"list": )" + thrown + "}"},
-                       dir);
+  const Cli fast = run_list("fast", 2, thrown);
   INFO(fast.err);
   CHECK(fast.status == 1);
   CHECK(fast.err.find("t = 0 s: particle 0 moves at 200 m/s, 37.7 % of d in one DEM step") != std::string::npos);
@@ -701,9 +703,7 @@ TEST_CASE("run: the DEM energy and speed monitors stop a DEM-only run whose part
   // The same spheres apart: the run ends normally.
   const std::string apart = R"([{"position": [0.016, 0.026, 0.1]}, {"position": [0.036, 0.026, 0.1]},
                                {"position": [0.01, 0.01, 0.2], "velocity": [0.05, 0, 0], "colour": 1}])";
-  const Cli calm = cli({"run", case_file.string(), "--out", "calm", "--threads", "1", "--set", "/gravity=[0,0,0]",
-                        "--set", "/particles/count=3", "--set", R"(/particles/initial={"list": )" + apart + "}"},
-                       dir);
+  const Cli calm = run_list("calm", 3, apart);
   INFO(calm.err);
   CHECK(calm.status == 0);
 }
