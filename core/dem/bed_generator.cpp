@@ -278,9 +278,8 @@ SettleResult settle(const Parameters& params, const BedSpec& spec, ParticleStore
       throw RunError("bed: settling: largest overlap " + printf_g(100.0 * deepest, 3) + " % of d at t = " +
                      printf_g(r.time, 4) + " s (particle " + std::to_string(engine.statistics().deepest_overlap_id) +
                      "): contacts too soft to carry the bed; raise /contact/normal_stiffness (and lower "
-                     "/time/dem_step to keep 10 steps per contact)" +
-                     strong_damping_hint(params.contact, engine.contact_times()) +
-                     "; the limit is /contact/max_overlap = " + printf_g(params.contact.max_overlap));
+                     "/time/dem_step to keep 10 steps per contact); the limit is /contact/max_overlap = " +
+                     printf_g(params.contact.max_overlap));
     if (r.time >= next_log - 1e-12) {
       spdlog::info(
           "bed: settling t = {:.2f} s, max |v| = {:.3g} m/s, kinetic energy {:.3g} J per particle, {:.2f} contacts per "

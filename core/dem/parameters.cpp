@@ -117,10 +117,18 @@ std::vector<ContactTime> contact_times(const Parameters& params, const ParticleS
   const double m = store.mass, R = store.shape.radius(), dt = params.dt;
   // the tangential compliance a body adds by spinning under a force at lever arm R
   const double spin = R * R / store.inertia_axial;
+  // A particle of a packed bed spins against all its sticking contacts at once: with neighbours
+  // spinning the same way, each contact slips by 2 R omega and each dashpot brakes both spins, so
+  // one contact's spring-dashpot sees the mass 1 / (2 z R^2 / I_a), z contacts per particle (a
+  // sphere pair alone: m/7; here m/(5 z)). Packed beds stop coming to rest just above this mode's
+  // limit (docs/stability.md, Strong damping).
+  const int z = store.shape.is_rod() ? kPackedRodContacts : kPackedSphereContacts;
+  const double packed_mass = 1.0 / (2.0 * z * spin);
   std::vector<ContactTime> times;
   if (!store.shape.is_rod()) {
     times.push_back(contact_time("sphere-sphere", laws.pair, laws.pair.m_eff, 1.0 / (2.0 / m + 2.0 * spin), dt));
     times.push_back(contact_time("sphere-wall", laws.wall, laws.wall.m_eff, 1.0 / (1.0 / m + spin), dt));
+    times.push_back(contact_time(kPackedSphereKind, laws.pair, laws.pair.m_eff, packed_mass, dt));
     return times;
   }
   // Rods: a normal force at a tip (lever arm a normal to the axis) also turns the rod, so the mass
@@ -134,6 +142,7 @@ std::vector<ContactTime> contact_times(const Parameters& params, const ParticleS
   times.push_back(contact_time("rod tip-tip", laws.pair, 0.5 * m_tip, 0.5 / tip_t, dt));
   times.push_back(contact_time("rod tip-wall", laws.wall, m_tip, 1.0 / tip_t, dt));
   times.push_back(contact_time("rod flat on wall (two caps)", laws.wall, 0.5 * m, 0.5 / side_t, dt));
+  times.push_back(contact_time(kPackedRodKind, laws.pair, laws.pair.m_eff, packed_mass, dt));
   return times;
 }
 
@@ -141,13 +150,6 @@ const ContactTime& most_damped(const std::vector<ContactTime>& times) {
   return *std::max_element(times.begin(), times.end(), [](const ContactTime& a, const ContactTime& b) {
     return a.damping_number < b.damping_number;
   });
-}
-
-std::string strong_damping_hint(const ContactParameters& contact, const std::vector<ContactTime>& times) {
-  if (!(contact.restitution < 0.3) || times.empty()) return {};
-  return ", or raise /contact/restitution (" + printf_g(contact.restitution) + "; damping number " +
-         printf_g(most_damped(times).damping_number, 2) +
-         " of the explicit step's limit 1: beds this strongly damped sink, docs/stability.md)";
 }
 
 std::vector<ContactTime> check_time_step(const Parameters& params, const ParticleStore& store, double min_steps) {
@@ -167,9 +169,14 @@ std::vector<ContactTime> check_time_step(const Parameters& params, const Particl
   const ContactTime* damped = &most_damped(times);
   if (damped->damping_number > 1.0) {
     const bool tangential = damped->damping_mode == "tangential";
+    const bool packed = damped->kind == kPackedSphereKind || damped->kind == kPackedRodKind;
     throw InputError(
-        "/contact/restitution: the " + damped->damping_mode + " dashpot of a " + damped->kind +
-        " contact is too strong for the explicit DEM step: damping number omega dt / (2 (sqrt(1 + zeta^2) - zeta)) = " +
+        "/contact/restitution: the " + damped->damping_mode + " dashpot of a " + damped->kind + " contact" +
+        (packed ? std::string(" (each particle's spin held by ") +
+                      std::to_string(damped->kind == kPackedRodKind ? kPackedRodContacts : kPackedSphereContacts) +
+                      " sticking contacts, docs/stability.md)"
+                : std::string()) +
+        " is too strong for the explicit DEM step: damping number omega dt / (2 (sqrt(1 + zeta^2) - zeta)) = " +
         printf_g(damped->damping_number, 3) + " > 1 at /time/dem_step = " + printf_g(params.dt) + " s (restitution " +
         printf_g(params.contact.restitution) +
         (tangential ? ", tangential damping " + printf_g(params.contact.tangential_damping_ratio) + " x the normal"

@@ -84,7 +84,8 @@ ContactLaws make_contact_laws(const ContactParameters& contact, const ParticleSt
 //! 1/m* = 1/m + a^2/I_t per rod (a = half segment length). gamma is the translational-mass
 //! damping coefficient, as the engine applies it.
 struct ContactTime {
-  std::string kind;     //!< "sphere-sphere", "sphere-wall", "rod tip-tip", "rod tip-wall", "rod side-side", ...
+  std::string
+      kind;  //!< "sphere-sphere", "sphere-wall", "rod tip-tip", "rod tip-wall", "rod side-side", the packed-bed kinds, ...
   double m_eff = 0;     //!< [kg]
   double duration = 0;  //!< t_c [s] (infinite when overdamped)
   double steps = 0;     //!< t_c / dt
@@ -98,9 +99,14 @@ std::vector<ContactTime> contact_times(const Parameters& params, const ParticleS
 //! The contact kind of `times` (not empty) with the largest damping number.
 const ContactTime& most_damped(const std::vector<ContactTime>& times);
 
-//! The overlap monitors' hint for strongly damped contacts (e < 0.3; empty otherwise): ", or raise
-//! /contact/restitution (e; damping number D of the explicit limit 1: ...)".
-std::string strong_damping_hint(const ContactParameters& contact, const std::vector<ContactTime>& times);
+//! The packed-bed kinds of contact_times: one pair contact's tangential spring-dashpot when each
+//! particle's spin is held by z sticking contacts, as in a settled or defluidised bed: z = 4 for
+//! spheres (a frictional packing's mechanical coordination; the demo's beds have 3.3-3.7 contacts
+//! per particle), 6 for rods (the AR-4 beds: 6.9); both measured at the edge (docs/stability.md).
+inline constexpr int kPackedSphereContacts = 4;
+inline constexpr int kPackedRodContacts = 6;
+inline constexpr const char* kPackedSphereKind = "packed-bed sphere-sphere";
+inline constexpr const char* kPackedRodKind = "packed-bed rod side-side";
 
 //! Refuses (InputError with the numbers) a DEM step that resolves some contact in fewer than
 //! `min_steps` steps, or whose damping number exceeds 1 (a dashpot too strong for the explicit

@@ -532,7 +532,6 @@ class Simulation {
     std::string remedy = "raise /contact/normal_stiffness (and lower /time/dem_step to keep 10 steps per contact)";
     remedy += stages_.empty() ? " or lower the impact speeds (gravity, initial velocities)"
                               : " or lower /fluid/inlet/u_over_umf";
-    remedy += dem::strong_damping_hint(params_.contact, dem_.contact_times());  // the stress map: they sink
     throw RunError("largest overlap " + printf_g(100.0 * ratio, 3) + " % of d at t = " + printf_g(t, 6) +
                    " s (particle " + std::to_string(st.deepest_overlap_id) +
                    "): contacts too soft for these impacts; " + remedy +

@@ -162,14 +162,37 @@ double tangential_growth(const Parameters& p, const ParticleStore& s, int steps)
   return largest / v0;
 }
 
-//! The restitution at which the sphere-wall contact's damping number is `target` (bisection; the
-//! number rises as e falls).
-double restitution_for(Parameters p, const ParticleStore& s, double target) {
+//! A sphere of a packed bed whose spin is held by kPackedSphereContacts sticking contacts, its
+//! neighbours spinning the same way (each contact slips by 2 R omega and brakes both spins): one
+//! contact's spring-dashpot (pair law) and the spin stepped as the engine steps them. Returns the
+//! largest spin of the last 100 of `steps` steps over the initial one.
+double packed_spin_growth(const Parameters& p, const ParticleStore& s, int steps) {
+  const ContactLaw law = make_contact_laws(p.contact, s).pair;
+  const double I = s.inertia_axial, R = s.shape.radius(), h = p.dt;
+  const Vec3 n{0, 0, -1};
+  const double delta = 1e-4, w0 = 1e-3;
+  double w = w0, alpha = 0.0, largest = 0.0;
+  Vec3 shear{}, roll{};
+  for (int k = 0; k < steps; ++k) {
+    w += 0.5 * h * alpha;
+    Vec3 f, torque_roll;
+    contact_response<RollingModel::none, true>(law, h, false, n, delta, Vec3{2.0 * R * w, 0, 0}, Vec3{}, shear, roll, f,
+                                               torque_roll);
+    alpha = kPackedSphereContacts * R * f.x / I;  // every contact's force, at lever arm R, brakes the spin
+    w += 0.5 * h * alpha;
+    if (k >= steps - 100) largest = std::max(largest, std::abs(w));
+  }
+  return largest / w0;
+}
+
+//! The restitution at which contact kind `kind` (index into contact_times) has the damping number
+//! `target` (bisection; the number rises as e falls).
+double restitution_for(Parameters p, const ParticleStore& s, double target, std::size_t kind) {
   double lo = 1e-12, hi = 0.999;
   for (int k = 0; k < 200; ++k) {
     const double e = std::sqrt(lo * hi);
     p.contact.restitution = p.contact.wall_restitution = e;
-    (contact_times(p, s)[1].damping_number > target ? lo : hi) = e;
+    (contact_times(p, s)[kind].damping_number > target ? lo : hi) = e;
   }
   return std::sqrt(lo * hi);
 }
@@ -198,7 +221,7 @@ TEST_CASE("the damping guard refuses a dashpot too strong for the explicit step,
   for (const double target : {0.9, 1.1}) {
     Parameters q = p;
     q.dt = 1e-4;
-    q.contact.restitution = q.contact.wall_restitution = restitution_for(q, s, target);
+    q.contact.restitution = q.contact.wall_restitution = restitution_for(q, s, target, 1);
     REQUIRE(contact_times(q, s)[1].damping_number == Approx(target).epsilon(1e-6));
     REQUIRE(contact_times(q, s)[1].damping_mode == "tangential");
     const double growth = tangential_growth(q, s, 2000);
@@ -207,6 +230,60 @@ TEST_CASE("the damping guard refuses a dashpot too strong for the explicit step,
       CHECK(growth < 0.1);
     else
       CHECK(growth > 1e3);
+  }
+  // The same for a sphere of a packed bed (mass m / (5 z) per contact): its limit is where the
+  // stepped spin mode turns unstable.
+  for (const double target : {0.9, 1.1}) {
+    Parameters q = p;
+    q.dt = 1e-4;
+    q.contact.friction = 100.0;
+    q.contact.restitution = q.contact.wall_restitution = restitution_for(q, s, target, 2);
+    REQUIRE(contact_times(q, s)[2].kind == kPackedSphereKind);
+    REQUIRE(contact_times(q, s)[2].damping_number == Approx(target).epsilon(1e-6));
+    const double growth = packed_spin_growth(q, s, 2000);
+    INFO("packed-bed damping number " << target << ", restitution " << q.contact.restitution << ": spin x " << growth);
+    if (target < 1.0)
+      CHECK(growth < 0.1);
+    else
+      CHECK(growth > 1e3);
+  }
+  // The demo's own restitution passes (0.85), e = 0.35 is refused (1.01): its beds stop coming to
+  // rest there (docs/stability.md, Strong damping).
+  {
+    const ContactTime demo = contact_times(p, s)[2];
+    record("packed-bed damping number, demo at e = 0.43", demo.damping_number, "tangential, limit 1");
+    CHECK(demo.damping_number < 1.0);
+    Parameters q = p;
+    q.contact.restitution = q.contact.wall_restitution = 0.35;
+    try {
+      Engine engine(q, s);
+      FAIL("no InputError");
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      INFO(m);
+      CHECK(m.find("/contact/restitution") == 0);
+      CHECK(m.find("packed-bed sphere-sphere") != std::string::npos);
+      CHECK(m.find("sticking contacts") != std::string::npos);
+    }
+  }
+  // Rods (6 contacts): at the study's step restitution 0.2 passes (0.95; the AR-4 stress bed
+  // settles in 0.55 s), 0.1 is refused (1.22; that bed never comes to rest).
+  {
+    const ParticleStore rods = make_store(ar4(), kDensity, 1);
+    for (const double e : {0.2, 0.1}) {
+      Parameters q = quiet_parameters(1e-5);
+      q.contact.restitution = q.contact.wall_restitution = e;
+      double packed = 0.0;
+      for (const auto& c : contact_times(q, rods))
+        if (c.kind == kPackedRodKind) packed = c.damping_number;
+      INFO("restitution " << e << ": packed-bed rod damping number " << packed);
+      CHECK(packed == Approx(e > 0.15 ? 0.95 : 1.22).margin(0.005));
+      if (e > 0.15) {
+        CHECK_NOTHROW(check_time_step(q, rods));
+      } else {
+        CHECK_THROWS_WITH(check_time_step(q, rods), Catch::Contains("packed-bed rod side-side"));
+      }
+    }
   }
   // The guard: restitution 1e-6 at the demo's step (the stress map's blow-up while settling).
   p.contact.restitution = p.contact.wall_restitution = 1e-6;
@@ -226,10 +303,17 @@ TEST_CASE("the damping guard refuses a dashpot too strong for the explicit step,
   for (const Shape& shape : {ar1(), ar4()}) {
     const ParticleStore t = make_store(shape, kDensity, 1);
     double worst = 0.0;
-    for (const auto& c : check_time_step(quiet_parameters(1e-5), t)) worst = std::max(worst, c.damping_number);
+    double packed = 0.0;
+    for (const auto& c : check_time_step(quiet_parameters(1e-5), t)) {
+      double& largest = c.kind == kPackedSphereKind || c.kind == kPackedRodKind ? packed : worst;
+      largest = std::max(largest, c.damping_number);
+    }
     record(shape.is_rod() ? "largest damping number, AR-4 study" : "largest damping number, AR-1 study", worst,
            "limit 1");
+    record(shape.is_rod() ? "packed-bed damping number, AR-4 study" : "packed-bed damping number, AR-1 study", packed,
+           "limit 1");
     CHECK(worst < 0.5);
+    CHECK(packed < 1.0);
   }
 }
 
