@@ -105,15 +105,39 @@ nlohmann::json bed_specification(const Case& c) {
   return spec;
 }
 
+namespace {
+//! The stored specification of a bed file, if it is readable and has one.
+std::optional<nlohmann::json> stored_specification(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return std::nullopt;
+  try {
+    const nlohmann::json info = io::read_particle_state_info(file);
+    if (info.contains("specification")) return info.at("specification");
+  } catch (const Error&) {
+  }
+  return std::nullopt;
+}
+
+std::filesystem::path spec_variant(const std::filesystem::path& file, const nlohmann::json& spec) {
+  const std::string digest = io::sha256_hex(spec.dump()).substr(0, 8);
+  return file.parent_path() / (file.stem().string() + ".spec-" + digest + file.extension().string());
+}
+}  // namespace
+
+std::filesystem::path bed_location(const Case& c) {
+  if (!c.has("/particles/initial/file")) return {};
+  const std::filesystem::path file = bed_file(c);
+  if (!c.has("/particles/initial/generate")) return file;
+  const auto stored = stored_specification(file);
+  if (!stored || specification_differences(*stored, bed_specification(c)).empty()) return file;
+  return spec_variant(file, bed_specification(c));
+}
+
 bool bed_file_is_current(const Case& c) {
   if (!c.has("/particles/initial/file")) return false;
   try {
-    const std::filesystem::path file = bed_file(c);
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) return false;
-    const nlohmann::json info = io::read_particle_state_info(file);
-    return info.contains("specification") &&
-           specification_differences(info.at("specification"), bed_specification(c)).empty();
+    const auto stored = stored_specification(bed_location(c));
+    return stored && specification_differences(*stored, bed_specification(c)).empty();
   } catch (const Error&) {
     return false;
   }
@@ -135,7 +159,11 @@ InitialBed initial_bed(const Case& c, int threads) {
   }
   const bool generate_block = c.has("/particles/initial/generate");
   if (c.has("/particles/initial/file")) {
-    const std::filesystem::path file = bed_file(c);
+    const std::filesystem::path named = bed_file(c), file = generate_block ? bed_location(c) : named;
+    if (file != named)
+      spdlog::info("bed: {} was made for another case ({}): this case's bed is {}", named.string(),
+                   join(specification_differences(*stored_specification(named), bed_specification(c)), ", "),
+                   file.filename().string());
     std::error_code ec;
     std::optional<io::ParticleState> stored;
     if (std::filesystem::exists(file, ec)) {

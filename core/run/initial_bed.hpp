@@ -30,9 +30,16 @@ struct InitialBed {
 //! has a generate block, every generator key and /seed. Stored in the bed file (info/specification).
 nlohmann::json bed_specification(const Case& c);
 
-//! True if the case's bed file (/particles/initial/file) exists and stores the case's bed
-//! specification, so that a run loads it instead of generating it; false if it is missing, made for
-//! another case, stores no specification or cannot be read.
+//! Where the case's bed lives: /particles/initial/file, unless that file holds a bed made for
+//! another specification and the case has a generate block; then beside it, named by the case's
+//! specification (beds/ar1.seed1.h5 -> beds/ar1.seed1.spec-<8 hex of its sha256>.h5), so that the
+//! runs of a sweep whose knobs change the bed (stiffness, DEM step) keep one file each instead of
+//! making one file again and again. Empty for a case without a bed file.
+std::filesystem::path bed_location(const Case& c);
+
+//! True if the case's bed file (bed_location) exists and stores the case's bed specification, so
+//! that a run loads it instead of generating it; false if it is missing, made for another case,
+//! stores no specification or cannot be read.
 bool bed_file_is_current(const Case& c);
 
 //! The particles to start from. Throws InputError (bad or mismatching bed file, missing file

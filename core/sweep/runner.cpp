@@ -107,7 +107,7 @@ std::vector<std::string> case_differences(const fs::path& dir, const nlohmann::j
 
 fs::path generated_bed(const Case& c) {
   if (!c.has("/particles/initial/generate") || !c.has("/particles/initial/file")) return {};
-  return fs::absolute(bed_file(c)).lexically_normal();
+  return fs::absolute(run::bed_location(c)).lexically_normal();
 }
 
 RunStatus run_status(const PlannedRun& plan, const fs::path& out) {

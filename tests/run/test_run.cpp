@@ -542,7 +542,8 @@ TEST_CASE(
   CHECK(spec["/particles/initial/generate/settle_rolling_friction"] == 0.46);
   CHECK_FALSE(spec.contains("/contact/skin"));
 
-  // The same case loads the cached bed; another settle law makes it again, without histories.
+  // The same case loads the cached bed; another settle law makes its own, beside it, without
+  // histories, and leaves the first file as it was.
   const Cli same = cli({"run", "gen.json", "--out", "same", "--threads", "1"}, dir);
   REQUIRE(same.status == 0);
   CHECK(read_json(dir / "same" / "manifest.json")["bed"]["source"] == "file");
@@ -555,11 +556,30 @@ TEST_CASE(
   CHECK(other.err.find("was made for another case") != std::string::npos);
   CHECK(other.err.find("/particles/initial/generate/settle_friction (bed file: 0.46, case: 0.1)") != std::string::npos);
   CHECK(other.err.find("contact histories cleared") != std::string::npos);
-  CHECK(read_json(dir / "other" / "manifest.json")["bed"]["source"] == "generated");
-  CHECK_FALSE(h5::File::open(dir / "beds" / "bed.h5").has_group("dem"));
-  const io::ParticleState remade = io::read_particle_state(dir / "beds" / "bed.h5");
+  const Json other_bed = read_json(dir / "other" / "manifest.json")["bed"];
+  CHECK(other_bed["source"] == "generated");
+  const fs::path variant = other_bed["file"].get<std::string>();
+  CHECK(variant.parent_path() == fs::absolute(dir / "beds"));
+  CHECK(variant.filename().string().rfind("bed.spec-", 0) == 0);
+  CHECK(variant.filename().string().size() == std::string("bed.spec-12345678.h5").size());
+  CHECK(other.err.find("this case's bed is " + variant.filename().string()) != std::string::npos);
+  CHECK_FALSE(h5::File::open(variant).has_group("dem"));
+  const io::ParticleState remade = io::read_particle_state(variant);
   CHECK(remade.info["bed"]["settle_friction"] == 0.1);
   CHECK(remade.info["bed"]["settle_rolling_friction"] == 0.05);
+  CHECK(io::read_particle_state(dir / "beds" / "bed.h5").info["bed"]["settle_friction"] == 0.46);
+  // Each specification then loads its own file: the first case, and the other one again.
+  const Cli again = cli({"run", "gen.json", "--out", "again", "--threads", "1"}, dir);
+  REQUIRE(again.status == 0);
+  CHECK(read_json(dir / "again" / "manifest.json")["bed"]["source"] == "file");
+  const Cli other_again = cli({"run", "gen.json", "--out", "other_again", "--threads", "1", "--set",
+                               "/particles/initial/generate/settle_friction=0.1", "--set",
+                               "/particles/initial/generate/settle_rolling_friction=0.05"},
+                              dir);
+  REQUIRE(other_again.status == 0);
+  const Json other_again_bed = read_json(dir / "other_again" / "manifest.json")["bed"];
+  CHECK(other_again_bed["source"] == "file");
+  CHECK(other_again_bed["file"] == variant.string());
 
   // A bed file named with {seed}: one file per seed, each from its own jitter.
   c["particles"]["initial"]["file"] = "beds/bed.seed{seed}.h5";
