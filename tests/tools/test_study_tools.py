@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""tools/emulsion_voidage.py and tools/umf_defluidisation.py on synthetic results folders whose
-answer is known by construction: a bubbling bed of a given dense-phase voidage, and a defluidisation
-descent with a given U_mf (ctest tools:*)."""
+"""tools/emulsion_voidage.py, tools/umf_defluidisation.py and tools/long_run_report.py on synthetic
+results folders whose answer is known by construction: a bubbling bed of a given dense-phase
+voidage, a defluidisation descent with a given U_mf, a long run with a given drift (ctest tools:*)."""
 import json
 import os
 import subprocess
@@ -84,6 +84,54 @@ class umf_defluidisation(unittest.TestCase):
             rc, stdout, stderr = tool("umf_defluidisation.py", tmp, "--json", out)
             self.assertEqual(rc, 0, stderr)
             self.assertAlmostEqual(json.load(open(out))["u_mf_m_s"], umf, delta=0.03)
+
+
+class long_run_report(unittest.TestCase):
+    def folder(self, tmp, slope, nan_at=None):
+        """20 s of series every 0.01 s: Δp = 1600 Pa + slope t + a 1 Hz slugging of 500 Pa and
+        2 % noise; the overlap series NaN before 5 s (an earlier build's part of a resumed run) and,
+        if `nan_at`, not finite from there."""
+        t = np.round(np.arange(0.0, 20.0 + 1e-9, 0.01), 6)
+        rng = np.random.default_rng(5)
+        dp = 1600.0 + slope * t + 500.0 * np.sin(2 * np.pi * t) + rng.normal(0.0, 32.0, t.size)
+        overlap = np.where(t < 5.0, np.nan, 0.01 + 0.001 * np.sin(t))
+        if nan_at is not None:
+            overlap[t >= nan_at] = np.inf
+        with h5py.File(os.path.join(tmp, "results.h5"), "w") as f:
+            for k, v in {"time": t, "pressure_drop": dp, "bed_height": np.full(t.size, 0.6),
+                         "particles_outside": np.zeros(t.size), "max_overlap_over_d": overlap,
+                         "max_speed": np.full(t.size, 3.0), "lid_contact_starts": np.floor(10 * t)}.items():
+                f["series/" + k] = v
+        json.dump({"bed_weight_pressure_pa": 1600.0, "status": "finished"}, open(os.path.join(tmp, "summary.json"), "w"))
+        return tmp
+
+    def test_no_drift_is_found_within_its_error_and_a_drift_is_found(self):
+        for slope, drifts in ((0.0, False), (20.0, True)):
+            with tempfile.TemporaryDirectory() as tmp:
+                out = os.path.join(tmp, "r.json")
+                rc, stdout, stderr = tool("long_run_report.py", self.folder(tmp, slope), "--json", out)
+                self.assertEqual(rc, 0, stderr)
+                r = json.load(open(out))
+                self.assertEqual(len(r["blocks"]), 18)  # 2-3, ..., 19-20 s
+                self.assertAlmostEqual(r["pressure_drop_slope_pa_per_s"], slope, delta=3.0)
+                self.assertEqual(r["pressure_drop_drift_within_2_se"], not drifts)
+                self.assertEqual(r["series_recorded_from_s"], {"max_overlap_over_d": 5.0})
+                self.assertEqual(r["series_not_finite"], [])
+                self.assertAlmostEqual(r["blocks"][0]["lid_contact_starts_per_s"], 10.0, delta=0.2)
+                self.assertAlmostEqual(r["max_overlap_over_d_max"], 0.011, delta=1e-4)
+
+    def test_a_series_that_stops_being_finite_is_named_with_the_time(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "r.json")
+            rc, _, stderr = tool("long_run_report.py", self.folder(tmp, 0.0, nan_at=12.5), "--json", out)
+            self.assertEqual(rc, 0, stderr)
+            self.assertEqual(json.load(open(out))["series_not_finite"], [["max_overlap_over_d", 12.5]])
+
+    def test_a_window_without_a_block_is_refused_with_a_line(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            rc, _, stderr = tool("long_run_report.py", self.folder(tmp, 0.0), "--from", "19.5")
+            self.assertEqual(rc, 1)
+            self.assertIn("long_run_report: no block of 1 s", stderr)
 
 
 if __name__ == "__main__":
