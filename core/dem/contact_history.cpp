@@ -35,11 +35,13 @@ bool put_wall_history(const HalfList& list, ContactHistory& h, bool has_roll, st
   return found;
 }
 
-void carry_histories(const PreviousLists& old, const std::vector<std::int32_t>& new_index, bool has_roll,
+void carry_histories(const PreviousLists& old, const std::vector<std::int32_t>& new_index, bool has_roll, int threads,
                      const HalfList& list, ContactHistory& h) {
   const HalfList& ol = old.lists;
   const ContactHistory& oh = old.history;
   const std::size_t N = new_index.size();
+  // every old entry has its own new entry (a pair is listed once), so the writes never collide
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t io = 0; io < N; ++io) {
     for (std::int32_t ko = ol.pair_start[io]; ko < ol.pair_start[io + 1]; ++ko) {
       if (!oh.touching[ko]) continue;

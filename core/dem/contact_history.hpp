@@ -64,8 +64,8 @@ bool put_wall_history(const HalfList& list, ContactHistory& h, bool has_roll, st
 
 //! Carries the histories of the touching pairs and wall contacts of `old` (in old indices) into
 //! the new lists; new_index maps an old index to the new one. A touching pair is always within
-//! the cutoff, so it is found.
-void carry_histories(const PreviousLists& old, const std::vector<std::int32_t>& new_index, bool has_roll,
+//! the cutoff, so it is found. Parallel over old particles on `threads` threads.
+void carry_histories(const PreviousLists& old, const std::vector<std::int32_t>& new_index, bool has_roll, int threads,
                      const HalfList& list, ContactHistory& h);
 
 //! Engine::export_state and Engine::import_state.

@@ -13,12 +13,14 @@ namespace {
 //! the cell ranges (in the new order), order (new -> old) and new_index (old -> new).
 void sort_by_cell(Engine::Impl& e) {
   const std::size_t N = e.size();
+  const int T = e.threads.used;
   const Grid& grid = e.list.grid;
   const int ncells = grid.cells();
   RebuildScratch& s = e.rebuild_scratch;
   std::vector<std::int32_t>& cell_start = e.list.cell_start;
   const ParticleStore& store = e.store;
   s.cell_of.resize(N);
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
   for (std::size_t i = 0; i < N; ++i) s.cell_of[i] = grid.cell(store.position[i]);
   cell_start.assign(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < N; ++i) ++cell_start[static_cast<std::size_t>(s.cell_of[i]) + 1];
@@ -26,11 +28,14 @@ void sort_by_cell(Engine::Impl& e) {
   s.order.resize(N);
   s.cell_fill.assign(cell_start.begin(), cell_start.end() - 1);
   for (std::size_t i = 0; i < N; ++i) s.order[s.cell_fill[s.cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    // cells are independent: sorted in parallel, the same order on any thread count
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
   for (int c = 0; c < ncells; ++c) {
     const auto b = s.order.begin() + cell_start[c], en = s.order.begin() + cell_start[c + 1];
     if (en - b > 1) std::sort(b, en, [&](std::uint32_t x, std::uint32_t y) { return store.id[x] < store.id[y]; });
   }
   s.new_index.resize(N);
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
   for (std::size_t k = 0; k < N; ++k) s.new_index[s.order[k]] = static_cast<std::int32_t>(k);
 }
 
@@ -110,6 +115,7 @@ std::size_t build_pair_list(Engine::Impl& e) {
       l.pair_start[i + 1] = l.pair_start[i] + s.part_count[t][i - range[t]];
   const std::size_t M = static_cast<std::size_t>(l.pair_start[N]);
   l.partner.resize(M);
+#pragma omp parallel for schedule(static, 1) num_threads(T)
   for (int t = 0; t < T; ++t)
     std::copy(s.part_partner[t].begin(), s.part_partner[t].end(), l.partner.begin() + l.pair_start[range[t]]);
   return M;
@@ -125,36 +131,59 @@ void fit_batches(Engine::Impl& e) {
 }
 
 //! Step 5: the wall candidates: each wall within wall_cutoff of the centre (rods: of each cap).
+//! Two parallel passes (count, then fill at the prefix sums), so the list is the same on any
+//! thread count.
 void build_wall_list(Engine::Impl& e) {
   const std::size_t N = e.size();
+  const int T = e.threads.used;
   const Vec3* x = e.store.position.data();
   const Vec3* u = e.scene.rod ? e.store.axis.data() : nullptr;
   const double a = e.scene.half_segment, wall_cutoff = e.scene.wall_cutoff;
+  const Scene& scene = e.scene;
   HalfList& l = e.list.lists;
-  l.wall_start.assign(N + 1, 0);
-  l.wall_code.clear();
-  for (std::size_t i = 0; i < N; ++i) {
-    for (int w = 0; w < e.scene.walls; ++w) {
-      const Plane& p = e.scene.planes[w];
-      if (!e.scene.rod) {
-        if (dot(p.normal, x[i]) - p.offset < wall_cutoff) l.wall_code.push_back(static_cast<std::uint8_t>(2 * w));
+  // calls emit(code) for each wall candidate of particle i, in wall and cap order
+  auto candidates = [&](std::size_t i, auto&& emit) {
+    for (int w = 0; w < scene.walls; ++w) {
+      const Plane& p = scene.planes[w];
+      if (!scene.rod) {
+        if (dot(p.normal, x[i]) - p.offset < wall_cutoff) emit(static_cast<std::uint8_t>(2 * w));
       } else {
         for (int cap = 0; cap < 2; ++cap) {
           const Vec3 c = x[i] + (cap ? a : -a) * u[i];
-          if (dot(p.normal, c) - p.offset < wall_cutoff) l.wall_code.push_back(static_cast<std::uint8_t>(2 * w + cap));
+          if (dot(p.normal, c) - p.offset < wall_cutoff) emit(static_cast<std::uint8_t>(2 * w + cap));
         }
       }
     }
-    l.wall_start[i + 1] = static_cast<std::int32_t>(l.wall_code.size());
+  };
+  l.wall_start.resize(N + 1);
+  l.wall_start[0] = 0;
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+  for (std::size_t i = 0; i < N; ++i) {
+    std::int32_t n = 0;
+    candidates(i, [&](std::uint8_t) { ++n; });
+    l.wall_start[i + 1] = n;
+  }
+  for (std::size_t i = 0; i < N; ++i) l.wall_start[i + 1] += l.wall_start[i];
+  l.wall_code.resize(static_cast<std::size_t>(l.wall_start[N]));
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+  for (std::size_t i = 0; i < N; ++i) {
+    std::int32_t k = l.wall_start[i];
+    candidates(i, [&](std::uint8_t code) { l.wall_code[k++] = code; });
   }
 }
 
 //! Empty histories for every entry of the new lists.
-void clear_histories(const HalfList& l, bool has_roll, ContactHistory& h) {
+void clear_histories(const HalfList& l, bool has_roll, int threads, ContactHistory& h) {
   const std::size_t M = l.partner.size(), W = l.wall_code.size();
-  h.touching.assign(M, 0);
-  h.shear.assign(M, Vec3{});
-  if (has_roll) h.roll.assign(M, Vec3{});
+  h.touching.resize(M);
+  h.shear.resize(M);
+  if (has_roll) h.roll.resize(M);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::size_t k = 0; k < M; ++k) {
+    h.touching[k] = 0;
+    h.shear[k] = Vec3{};
+    if (has_roll) h.roll[k] = Vec3{};
+  }
   h.wall_touching.assign(W, 0);
   h.wall_shear.assign(W, Vec3{});
   if (has_roll) h.wall_roll.assign(W, Vec3{});
@@ -176,8 +205,9 @@ void rebuild(Engine::Impl& e) {
   const std::size_t M = build_pair_list(e);
   fit_batches(e);
   build_wall_list(e);
-  clear_histories(e.list.lists, has_roll, e.history);
-  if (carry) carry_histories(e.previous, e.rebuild_scratch.new_index, has_roll, e.list.lists, e.history);
+  clear_histories(e.list.lists, has_roll, e.threads.used, e.history);
+  if (carry)
+    carry_histories(e.previous, e.rebuild_scratch.new_index, has_roll, e.threads.used, e.list.lists, e.history);
   // the skin criterion's reference
   e.list.ref_position = e.store.position;
   if (e.scene.rod) e.list.ref_axis = e.store.axis;

@@ -210,7 +210,8 @@ TEST_CASE("run: resume after kill -9 at a random moment is bit-identical to an u
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    killed = WIFSIGNALED(status);
+    // A kill that lands after the run wrote its final summary, before it exited, is too late: try again.
+    killed = WIFSIGNALED(status) && read_json(dir / "killed" / "summary.json")["status"] == "running";
   }
   REQUIRE(killed);
   // The killed run left a consistent folder: its results.h5 opens and matches its snapshot files.
