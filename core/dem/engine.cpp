@@ -191,10 +191,11 @@ std::string Engine::describe() const {
       e.params.closed_top ? " + the lid at z = Lz (closed top)" : " (open top)", c.normal_stiffness,
       c.tangential_stiffness_ratio, c.restitution, c.wall_restitution, c.tangential_damping_ratio, c.friction,
       c.wall_friction, c.limit_normal_force ? ", F_n >= 0" : "",
-      c.rolling_model == RollingModel::none ? "none"
-                                            : (to_string(c.rolling_model) + " mu_r " + printf_g(c.rolling_friction) +
-                                               " (wall " + printf_g(c.wall_rolling_friction) + ")")
-                                                  .c_str(),
+      c.rolling_model == RollingModel::none
+          ? "none"
+          : (to_string(c.rolling_model) + " mu_r " + printf_g(c.rolling_friction) + " (wall " +
+             printf_g(c.wall_rolling_friction) + ")" + (c.rolling_arm_radius ? ", lever arm R* = R" : ""))
+                .c_str(),
       e.scene.hydro ? "drag (Crank-Nicolson) + frozen force and torque" : "none", threads.c_str());
   return text;
 }

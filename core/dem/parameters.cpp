@@ -46,6 +46,7 @@ Parameters Parameters::from_case(const Case& c) {
   k.friction = c.number("/contact/friction");
   k.rolling_model = rolling_model_of(c.string("/contact/rolling_model"));
   k.rolling_friction = c.number("/contact/rolling_friction");
+  k.rolling_arm_radius = c.string("/contact/rolling_lever_arm") == "radius";
   k.skin = c.number("/contact/skin");
   k.max_overlap = c.number("/contact/max_overlap");
   k.limit_normal_force = c.flag("/contact/limit_normal_force");
@@ -83,8 +84,9 @@ ContactLaw make_law(const ContactParameters& c, double restitution, double mu, d
 
 ContactLaws make_contact_laws(const ContactParameters& c, const ParticleStore& store) {
   const double m = store.mass, R = store.shape.radius();
-  const double inertia = store.inertia_transverse;  // rolling of a rod is about a transverse axis
-  return {make_law(c, c.restitution, c.friction, c.rolling_friction, 0.5 * m, 0.5 * R, 0.5 * inertia),
+  const double inertia = store.inertia_transverse;             // rolling of a rod is about a transverse axis
+  const double pair_arm = c.rolling_arm_radius ? R : 0.5 * R;  // R* of a pair: reduced radius R/2, or R
+  return {make_law(c, c.restitution, c.friction, c.rolling_friction, 0.5 * m, pair_arm, 0.5 * inertia),
           make_law(c, c.wall_restitution, c.wall_friction, c.wall_rolling_friction, m, R, inertia)};
 }
 

@@ -27,6 +27,7 @@ struct ContactParameters {
   double friction = 0.46;                         //!< mu, particle-particle [-]
   RollingModel rolling_model = RollingModel::epsd2;
   double rolling_friction = 0.46;   //!< mu_r, particle-particle [-]
+  bool rolling_arm_radius = false;  //!< R* = R for a pair instead of the reduced radius R/2
   double skin = 0.001;              //!< neighbour-list skin [m]
   double max_overlap = 0.25;        //!< overlap monitor: the largest overlap allowed, a fraction of d
   bool limit_normal_force = false;  //!< clamp F_n >= 0 (no dashpot attraction)
@@ -62,12 +63,12 @@ struct ContactLaw {
   double gamma_n = 0, gamma_t = 0;  //!< [N s/m]
   double mu = 0;                    //!< sliding friction [-]
   double mu_r = 0;                  //!< rolling friction [-]
-  double r_eff = 0;                 //!< R* [m]: R/2 particle-particle, R particle-wall (R = sphere or rod radius)
-  double k_roll = 0;                //!< EPSD2 rolling stiffness k_t R*^2 [N m/rad]
-  double roll_cap = 0;              //!< mu_r R* [m]: |M_r| <= roll_cap |F_n|
-  double cdt_torque = 0;            //!< CDT: mu_r k_n R* [N]: |M_r| = cdt_torque delta
-  double inertia_eff = 0;           //!< CDT stabiliser: I_i I_j/(I_i + I_j) (walls I_i) [kg m^2]
-  double m_eff = 0;                 //!< translational effective mass [kg]
+  double r_eff = 0;        //!< R* [m]: R/2 (or R) particle-particle, R particle-wall (R = sphere or rod radius)
+  double k_roll = 0;       //!< EPSD2 rolling stiffness k_t R*^2 [N m/rad]
+  double roll_cap = 0;     //!< mu_r R* [m]: |M_r| <= roll_cap |F_n|
+  double cdt_torque = 0;   //!< CDT: mu_r k_n R* [N]: |M_r| = cdt_torque delta
+  double inertia_eff = 0;  //!< CDT stabiliser: I_i I_j/(I_i + I_j) (walls I_i) [kg m^2]
+  double m_eff = 0;        //!< translational effective mass [kg]
 };
 
 //! zeta = -ln e / sqrt(pi^2 + ln^2 e), the damping ratio that gives restitution e (e in (0, 1]).

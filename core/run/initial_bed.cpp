@@ -38,17 +38,27 @@ void check_matches(const ParticleBlock& block, const ParticleStore& s, const std
   errors.throw_if_any();
 }
 
-// The keys of bed_specification that differ between a bed file's stored specification and the
-// case's, as "<pointer> (bed file: <value>, case: <value>)"; only the keys the case's specification
-// has are compared (a case without a generate block has no generator keys).
+}  // namespace
+
 std::vector<std::string> specification_differences(const nlohmann::json& stored, const nlohmann::json& wanted) {
+  // A specification stored before a key existed is read with that key's default (the same rule as
+  // resuming a run of an earlier build), so a new key that keeps the old behaviour by default does
+  // not make every bed stale.
+  nlohmann::json completed = nlohmann::json::object();
+  for (const auto& [pointer, value] : stored.items()) completed[nlohmann::json::json_pointer(pointer)] = value;
+  add_defaults_of_new_keys(completed);
   std::vector<std::string> out;
   for (const auto& [pointer, value] : wanted.items()) {
-    const nlohmann::json bed = stored.contains(pointer) ? stored.at(pointer) : nlohmann::json("(absent)");
+    const nlohmann::json::json_pointer at(pointer);
+    const nlohmann::json bed = stored.contains(pointer) ? stored.at(pointer)
+                               : completed.contains(at) ? completed.at(at)
+                                                        : nlohmann::json("(absent)");
     if (bed != value) out.push_back(pointer + " (bed file: " + bed.dump() + ", case: " + value.dump() + ")");
   }
   return out;
 }
+
+namespace {
 
 // Runs the generator of dem/bed_generator.hpp with the case's contact law. The settled histories are
 // kept when the bed settled with the run's own friction; a bed settled with another one starts the

@@ -30,6 +30,11 @@ struct InitialBed {
 //! has a generate block, every generator key and /seed. Stored in the bed file (info/specification).
 nlohmann::json bed_specification(const Case& c);
 
+//! The keys of `wanted` (a bed_specification) that differ in a bed file's `stored` one, as
+//! "<pointer> (bed file: <value>, case: <value>)". A key that the stored specification lacks (a
+//! file written before the key existed) counts as the key's schema default.
+std::vector<std::string> specification_differences(const nlohmann::json& stored, const nlohmann::json& wanted);
+
 //! Where the case's bed lives: /particles/initial/file, unless that file holds a bed made for
 //! another specification and the case has a generate block; then beside it, named by the case's
 //! specification (beds/ar1.seed1.h5 -> beds/ar1.seed1.spec-<8 hex of its sha256>.h5), so that the

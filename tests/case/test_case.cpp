@@ -446,7 +446,7 @@ TEST_CASE("an error in a base file is reported with the base file's name") {
         std::vector<std::string>{
             b + ": /contact/frction: unknown key 'frction' (did you mean 'friction'?); valid: normal_stiffness, "
                 "tangential_stiffness_ratio, restitution, tangential_damping_ratio, friction, rolling_model, "
-                "rolling_friction, skin, max_overlap, limit_normal_force, wall",
+                "rolling_friction, rolling_lever_arm, skin, max_overlap, limit_normal_force, wall",
             top + ": /contact/skin: -1 m is out of range; must be > 0 m"});
 }
 

@@ -488,3 +488,33 @@ TEST_CASE("parameters and particles are read from a case, with errors that name 
   CHECK_THROWS_WITH(store_from_case(case_from_json(bad)),
                     Catch::Contains("/particles/initial/list/0/axis: must be a non-zero vector"));
 }
+
+TEST_CASE("the rolling lever arm R* of a pair is the reduced radius R/2 or R: the EPSD2 limit mu_r R* |F_n|",
+          "[dem][rolling]") {
+  const ParticleStore s = make_store(ar1(), kDensity, 1);
+  Parameters p = quiet_parameters();
+  p.contact.rolling_model = RollingModel::epsd2;
+  const double R = s.shape.radius();
+  // A pair pressed together (delta 1e-4 m) under a steady relative rolling spin: the EPSD2 spring
+  // winds up until it slides at its limit; the limit over mu_r |F_n| is R*.
+  auto lever_arm = [&](bool radius) {
+    p.contact.rolling_arm_radius = radius;
+    const ContactLaw law = make_contact_laws(p.contact, s).pair;
+    Vec3 shear{}, roll{}, f, torque;
+    for (int k = 0; k < 20000; ++k)
+      contact_response<RollingModel::epsd2, true>(law, 1e-5, false, Vec3{0, 0, -1}, 1e-4, Vec3{}, Vec3{10, 0, 0}, shear,
+                                                  roll, f, torque);
+    return norm(torque) / (p.contact.rolling_friction * norm(f));
+  };
+  CHECK(lever_arm(false) == Approx(0.5 * R).epsilon(1e-12));
+  CHECK(lever_arm(true) == Approx(R).epsilon(1e-12));
+  CHECK(make_contact_laws(p.contact, s).wall.r_eff == R);  // a wall contact has R either way
+
+  nlohmann::json c = {{"particles", {{"count", 0}, {"shape", "sphere"}, {"diameter", 5.3e-3}, {"density", 1000.0}}},
+                      {"time", {{"end", 1.0}, {"dem_step", 1e-5}}},
+                      {"contact", {{"rolling_lever_arm", "radius"}}}};
+  CHECK(Parameters::from_case(case_from_json(c)).contact.rolling_arm_radius);
+  c["contact"]["rolling_lever_arm"] = "R";
+  CHECK_THROWS_WITH(Parameters::from_case(case_from_json(c)),
+                    Catch::Contains("/contact/rolling_lever_arm") && Catch::Contains("reduced, radius"));
+}

@@ -21,6 +21,7 @@
 #include "io/hdf5.hpp"
 #include "io/results.hpp"
 #include "io/state_file.hpp"
+#include "run/initial_bed.hpp"
 #include "../io/scratch.hpp"
 #include "../same_results.hpp"
 #include "spawn.hpp"
@@ -542,6 +543,20 @@ TEST_CASE(
   CHECK(spec["/particles/initial/generate/settle_friction"] == 0.46);
   CHECK(spec["/particles/initial/generate/settle_rolling_friction"] == 0.46);
   CHECK_FALSE(spec.contains("/contact/skin"));
+  CHECK(spec["/contact/rolling_lever_arm"] == "reduced");
+  // A file written before a key existed counts as that key's default: the same bed for a case at
+  // the default, another one for a case that sets the key.
+  Json before_the_key = spec;
+  before_the_key.erase("/contact/rolling_lever_arm");
+  CHECK(run::specification_differences(before_the_key, spec).empty());
+  Json radius = spec;
+  radius["/contact/rolling_lever_arm"] = "radius";
+  CHECK(run::specification_differences(before_the_key, radius) ==
+        std::vector<std::string>{"/contact/rolling_lever_arm (bed file: \"reduced\", case: \"radius\")"});
+  Json without_count = spec;
+  without_count.erase("/particles/count");  // a key without a default: still a difference
+  CHECK(run::specification_differences(without_count, spec) ==
+        std::vector<std::string>{"/particles/count (bed file: \"(absent)\", case: 100)"});
 
   // The same case loads the cached bed; another settle law makes its own, beside it, without
   // histories, and leaves the first file as it was.
