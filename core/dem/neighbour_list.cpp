@@ -28,9 +28,8 @@ void sort_by_cell(Engine::Impl& e) {
   s.order.resize(N);
   s.cell_fill.assign(cell_start.begin(), cell_start.end() - 1);
   for (std::size_t i = 0; i < N; ++i) s.order[s.cell_fill[s.cell_of[i]]++] = static_cast<std::uint32_t>(i);
-    // cells are independent: sorted in parallel, the same order on any thread count
 #pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-  for (int c = 0; c < ncells; ++c) {
+  for (int c = 0; c < ncells; ++c) {  // cells are independent: the same order on any thread count
     const auto b = s.order.begin() + cell_start[c], en = s.order.begin() + cell_start[c + 1];
     if (en - b > 1) std::sort(b, en, [&](std::uint32_t x, std::uint32_t y) { return store.id[x] < store.id[y]; });
   }
