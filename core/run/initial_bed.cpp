@@ -45,7 +45,14 @@ std::vector<std::string> specification_differences(const nlohmann::json& stored,
   // resuming a run of an earlier build), so a new key that keeps the old behaviour by default does
   // not make every bed stale.
   nlohmann::json completed = nlohmann::json::object();
-  for (const auto& [pointer, value] : stored.items()) completed[nlohmann::json::json_pointer(pointer)] = value;
+  if (stored.is_object()) {
+    for (const auto& [pointer, value] : stored.items()) {
+      try {
+        completed[nlohmann::json::json_pointer(pointer)] = value;
+      } catch (const nlohmann::json::exception&) {  // a damaged or foreign file: that key stays apart
+      }
+    }
+  }
   add_defaults_of_new_keys(completed);
   std::vector<std::string> out;
   for (const auto& [pointer, value] : wanted.items()) {

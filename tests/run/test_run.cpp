@@ -553,6 +553,10 @@ TEST_CASE(
   radius["/contact/rolling_lever_arm"] = "radius";
   CHECK(run::specification_differences(before_the_key, radius) ==
         std::vector<std::string>{"/contact/rolling_lever_arm (bed file: \"reduced\", case: \"radius\")"});
+  Json foreign = spec;  // a key that is no JSON pointer, or no object at all: compared, never thrown
+  foreign["no pointer"] = 1;
+  CHECK(run::specification_differences(foreign, spec).empty());
+  CHECK_FALSE(run::specification_differences(Json("damaged"), spec).empty());
   Json without_count = spec;
   without_count.erase("/particles/count");  // a key without a default: still a difference
   CHECK(run::specification_differences(without_count, spec) ==
