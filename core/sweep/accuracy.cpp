@@ -11,6 +11,7 @@
 #include "common/text.hpp"
 #include "io/hdf5.hpp"
 #include "io/results.hpp"
+#include "sweep/runner.hpp"
 #include "sweep/table.hpp"
 
 namespace fluidbed::sweep {
@@ -135,6 +136,135 @@ RunObservables read_observables(const fs::path& dir, const AccuracySettings& set
 }
 
 namespace {
+
+// S(t) in the archive: 6 significant digits for time and value (about 1e-6, far below any noise
+// floor of the curve distance), so that an archived run is a few kilobytes.
+ojson rounded(const std::vector<double>& v) {
+  ojson a = ojson::array();
+  for (double x : v) a.push_back(std::stod(printf_text("%.6g", x)));
+  return a;
+}
+
+// Reads the archive's value at `key` of `j` (null: none); a wrong type is an InputError naming the place.
+std::optional<double> archived_number(const ojson& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
+  if (!j.at(key).is_number())
+    throw InputError(where + "/" + key + ": expected a number or null, got " + j.at(key).dump());
+  return j.at(key).get<double>();
+}
+
+std::vector<double> archived_numbers(const ojson& j, const char* key, const std::string& where) {
+  std::vector<double> out;
+  if (!j.contains(key)) return out;
+  if (!j.at(key).is_array()) throw InputError(where + "/" + key + ": expected an array of numbers");
+  for (const auto& x : j.at(key)) {
+    if (!x.is_number()) throw InputError(where + "/" + key + ": expected an array of numbers, got " + x.dump());
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+}  // namespace
+
+ojson observables_json(const RunObservables& o) {
+  ojson j;
+  j["window_from_s"] = o.window_from_s;
+  j["window_to_s"] = o.window_to_s;
+  for (const auto& [key, member] :
+       std::initializer_list<std::pair<const char*, std::optional<double> RunObservables::*>>{
+           {"pressure_drop_mean_pa", &RunObservables::pressure_drop_mean_pa},
+           {"pressure_drop_std_pa", &RunObservables::pressure_drop_std_pa},
+           {"pressure_drop_frequency_hz", &RunObservables::pressure_drop_frequency_hz},
+           {"bed_height_mean_m", &RunObservables::bed_height_mean_m},
+           {"particle_speed_mean_m_s", &RunObservables::particle_speed_mean_m_s},
+           {"axis_vertical_abs_cos_mean", &RunObservables::axis_vertical_abs_cos_mean},
+           {"t95_s", &RunObservables::t95_s},
+           {"t80_s", &RunObservables::t80_s},
+           {"wall_seconds_per_simulated_second", &RunObservables::wall_seconds_per_simulated_second},
+           {"threads", &RunObservables::threads}})
+    j[key] = optional(o.*member);
+  j["mixing_entropy"] = {{"time", rounded(o.mixing_entropy.time)}, {"value", rounded(o.mixing_entropy.value)}};
+  j["void_fraction_histogram"] = o.void_fraction_histogram;
+  return j;
+}
+
+RunObservables observables_from_json(const ojson& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(where + ": expected an object, got " + j.dump());
+  RunObservables o;
+  o.window_from_s = archived_number(j, "window_from_s", where).value_or(0.0);
+  o.window_to_s = archived_number(j, "window_to_s", where).value_or(0.0);
+  o.pressure_drop_mean_pa = archived_number(j, "pressure_drop_mean_pa", where);
+  o.pressure_drop_std_pa = archived_number(j, "pressure_drop_std_pa", where);
+  o.pressure_drop_frequency_hz = archived_number(j, "pressure_drop_frequency_hz", where);
+  o.bed_height_mean_m = archived_number(j, "bed_height_mean_m", where);
+  o.particle_speed_mean_m_s = archived_number(j, "particle_speed_mean_m_s", where);
+  o.axis_vertical_abs_cos_mean = archived_number(j, "axis_vertical_abs_cos_mean", where);
+  o.t95_s = archived_number(j, "t95_s", where);
+  o.t80_s = archived_number(j, "t80_s", where);
+  o.wall_seconds_per_simulated_second = archived_number(j, "wall_seconds_per_simulated_second", where);
+  o.threads = archived_number(j, "threads", where);
+  if (j.contains("mixing_entropy")) {
+    const auto& m = j.at("mixing_entropy");
+    if (!m.is_object()) throw InputError(where + "/mixing_entropy: expected {\"time\": [...], \"value\": [...]}");
+    o.mixing_entropy.time = archived_numbers(m, "time", where + "/mixing_entropy");
+    o.mixing_entropy.value = archived_numbers(m, "value", where + "/mixing_entropy");
+    if (o.mixing_entropy.time.size() != o.mixing_entropy.value.size())
+      throw InputError(where + "/mixing_entropy: time and value differ in length");
+  }
+  o.void_fraction_histogram = archived_numbers(j, "void_fraction_histogram", where);
+  return o;
+}
+
+namespace {
+
+ojson settings_json(const AccuracySettings& a) {
+  return {{"window_from_s", a.window_from_s},
+          {"frequency_min_window_s", a.frequency_min_window_s},
+          {"void_fraction_z_max_m", a.void_fraction_z_max_m},
+          {"void_fraction_bin_width", a.void_fraction_bin_width}};
+}
+
+ojson read_json_or_null(const fs::path& file) {
+  try {
+    return ojson::parse(read_text_file(file));
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// The archive file: {"sweep", "note", "runs": {name: entry}}; none yet is an empty one, a damaged one an InputError.
+ojson load_archive(const fs::path& file) {
+  std::error_code ec;
+  if (file.empty() || !fs::exists(file, ec)) return {{"runs", ojson::object()}};
+  ojson a;
+  try {
+    a = ojson::parse(read_text_file(file));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file.string() + ": not valid JSON (" + e.what() +
+                     "); repair it from version control or delete it");
+  }
+  if (!a.is_object() || !a.contains("runs") || !a["runs"].is_object())
+    throw InputError(file.string() + ": expected {\"runs\": {<run>: {...}}}, the archive of fluidbed compare --report");
+  for (const auto& [name, entry] : a["runs"].items()) {
+    const std::string where = file.string() + ": /runs/" + name;
+    if (!entry.is_object() || !entry.contains("case") || !entry.contains("observables"))
+      throw InputError(where + ": expected {\"case\", \"settings\", \"observables\", ...}");
+    observables_from_json(entry["observables"], where + "/observables");  // every value's type, at once
+  }
+  return a;
+}
+
+// One run per line, so that a version-control diff shows which runs changed.
+std::string archive_text(const ojson& a) {
+  std::string text = "{\"sweep\": " + a.value("sweep", ojson("")).dump() +
+                     ",\n \"note\": " + a.value("note", ojson("")).dump() + ",\n \"runs\": {";
+  bool first = true;
+  for (const auto& [name, entry] : a["runs"].items()) {
+    text += std::string(first ? "\n" : ",\n") + "  " + ojson(name).dump() + ": " + entry.dump();
+    first = false;
+  }
+  return text + "\n }\n}\n";
+}
 
 // One comparison of a run (or a seed) with reference seeds.
 struct Observable {
@@ -321,14 +451,77 @@ std::vector<std::string> knobs(const PlannedRun& run, const std::vector<const Pl
 
 }  // namespace
 
-ojson accuracy_report(const Sweep& sweep, const ojson& rows) {
-  // Every finished run's observables, and each run's U/U_mf (from the table rows).
+ojson accuracy_report(const Sweep& sweep, const ojson& rows, ojson* archive_out) {
+  // Every finished run's observables, from its folder, or else from the archive where it holds this
+  // run's case and settings; and each run's U/U_mf (from the table rows).
+  const fs::path& archive_file = sweep.accuracy.archive;
+  ojson archive = load_archive(archive_file);
+  ojson& archived = archive["runs"];
+  const ojson settings_now = settings_json(sweep.accuracy);
   std::vector<std::optional<RunObservables>> observed(sweep.runs.size());
-  std::vector<ojson> u(sweep.runs.size());
+  std::vector<ojson> u(sweep.runs.size()), provenance(sweep.runs.size());
+  std::vector<std::string> archive_refused(sweep.runs.size());
   for (std::size_t i = 0; i < sweep.runs.size() && i < rows.size(); ++i) {
+    const PlannedRun& r = sweep.runs[i];
     u[i] = rows[i]["u_over_umf"];
-    if (rows[i]["status"] == "finished")
-      observed[i] = read_observables(rows[i]["dir"].get<std::string>(), sweep.accuracy);
+    if (rows[i]["status"] == "finished") {
+      const fs::path dir = rows[i]["dir"].get<std::string>();
+      observed[i] = read_observables(dir, sweep.accuracy);
+      provenance[i] = {{"source", "folder"}};
+      if (archive_file.empty() || !observed[i]->problem.empty()) continue;
+      const ojson manifest = read_json_or_null(dir / io::names::manifest);
+      ojson entry;
+      entry["git_commit"] = manifest.is_object() ? manifest.value("git_commit", ojson(nullptr)) : ojson(nullptr);
+      entry["git_dirty"] = manifest.is_object() ? manifest.value("git_dirty", ojson(nullptr)) : ojson(nullptr);
+      entry["settings"] = settings_now;
+      entry["case"] = read_json_or_null(dir / io::names::case_json);
+      entry["observables"] = observables_json(*observed[i]);
+      const bool same = archived.contains(r.name) && archived[r.name].is_object() &&
+                        archived[r.name].value("case", ojson()) == entry["case"] &&
+                        archived[r.name].value("settings", ojson()) == entry["settings"] &&
+                        archived[r.name].value("observables", ojson()) == entry["observables"];
+      if (!same) {
+        entry["archived"] = utc_now();
+        archived[r.name] = entry;
+      }
+      continue;
+    }
+    if (!archived.contains(r.name)) continue;
+    const ojson& entry = archived[r.name];
+    const std::string where = archive_file.string() + ": /runs/" + r.name;
+    std::string why;
+    if (entry.value("settings", ojson()) != settings_now) {
+      why = "archived with other accuracy settings (" + entry.value("settings", ojson()).dump() + ")";
+    } else {
+      try {
+        std::optional<double> later_end;
+        const auto diff =
+            case_differences(nlohmann::json::parse(entry["case"].dump()), planned_case(r).json(), &later_end);
+        if (!diff.empty())
+          why = "archived for another case (" + diff.front() +
+                (diff.size() > 1 ? ", and " + std::to_string(diff.size() - 1) + " more" : std::string()) + ")";
+        else if (later_end)
+          why = "archived to an earlier /time/end";
+      } catch (const InputError& e) {
+        why = std::string("its case does not load: ") + e.what();
+      }
+    }
+    if (!why.empty()) {
+      archive_refused[i] = why;
+      continue;
+    }
+    observed[i] = observables_from_json(entry["observables"], where + "/observables");
+    provenance[i] = {{"source", "archive"},
+                     {"archived", entry.value("archived", ojson(nullptr))},
+                     {"git_commit", entry.value("git_commit", ojson(nullptr))}};
+  }
+  if (archive_out) {
+    archive["sweep"] = sweep.name;
+    archive["note"] =
+        "The observables of each finished run of " + sweep.file.filename().string() +
+        ", kept by fluidbed compare --report (docs/accuracy.md, The archive): a run whose folder is gone counts "
+        "from here while its case and the accuracy settings are the same.";
+    *archive_out = archive;
   }
   const auto usable = [&](std::size_t i) { return observed[i] && observed[i]->problem.empty(); };
 
@@ -379,9 +572,18 @@ ojson accuracy_report(const Sweep& sweep, const ojson& rows) {
     j["case"] = ref.case_name;
     j["u_over_umf"] = ref.u;
     ojson runs = ojson::array(), missing = ojson::array();
-    for (std::size_t i : ref.runs) (usable(i) ? runs : missing).push_back(sweep.runs[i].name);
+    ojson from_archive = ojson::object();  // seed -> {"source", "archived", "git_commit"}
+    for (std::size_t i : ref.runs) {
+      (usable(i) ? runs : missing).push_back(sweep.runs[i].name);
+      if (usable(i) && provenance[i].value("source", "") == "archive") from_archive[sweep.runs[i].name] = provenance[i];
+    }
     j["seeds"] = runs;
     j["seeds_missing"] = missing;
+    j["seeds_from_archive"] = from_archive;
+    ojson refused = ojson::object();
+    for (std::size_t i : ref.runs)
+      if (!archive_refused[i].empty()) refused[sweep.runs[i].name] = archive_refused[i];
+    if (!refused.empty()) j["archive_refused"] = refused;
     j["wall_seconds_per_simulated_second"] = optional(speed(ref.runs));
     // The noise floor: the seeds' mean, s and noise per observable (the comparison of any one
     // seed with all of them carries these; its own value is not reported).
@@ -423,6 +625,8 @@ ojson accuracy_report(const Sweep& sweep, const ojson& rows) {
       }
     }
     j["status"] = rows.size() > i ? rows[i]["status"] : ojson("not run");
+    if (!provenance[i].is_null()) j["results"] = provenance[i];
+    if (!archive_refused[i].empty()) j["archive_refused"] = archive_refused[i];
     if (!ref) {
       j["reference"] = nullptr;
       j["note"] = "no reference group has runs of case '" + r.case_name + "' at this U/U_mf";
@@ -489,6 +693,26 @@ std::string accuracy_markdown(const Sweep& sweep, const ojson& report) {
       md += "| " + ref["group"].get<std::string>() + " | " + ref["case"].get<std::string>() + " | " +
             num(ref["u_over_umf"], "%.4g") + " | 0 | — | no finished seed | | | |\n";
   }
+  // Where the values come from when some are not from the runs' folders.
+  std::string archived_runs, refused_runs;
+  const auto note_sources = [&](const std::string& name, const ojson& results, const ojson& refused) {
+    if (results.is_object() && results.value("source", "") == "archive")
+      archived_runs += "- " + name + ": archived " + results.value("archived", ojson("?")).dump() + ", build " +
+                       results.value("git_commit", ojson("?")).dump() + "\n";
+    if (refused.is_string()) refused_runs += "- " + name + ": " + refused.get<std::string>() + "\n";
+  };
+  for (const auto& ref : report["references"]) {
+    for (const auto& [seed, results] : ref["seeds_from_archive"].items()) note_sources(seed, results, nullptr);
+    if (ref.contains("archive_refused"))
+      for (const auto& [name, why] : ref["archive_refused"].items()) note_sources(name, nullptr, why);
+  }
+  for (const auto& run : report["runs"])
+    note_sources(run["run"].get<std::string>(), run.value("results", ojson(nullptr)),
+                 run.value("archive_refused", ojson(nullptr)));
+  if (!archived_runs.empty())
+    md += "\nFrom the archive " + sweep.accuracy.archive.filename().string() + " (their folders are not here):\n\n" +
+          archived_runs;
+  if (!refused_runs.empty()) md += "\nArchived but not used (and not finished here):\n\n" + refused_runs;
   md += "\n## Compared runs\n\n";
   md += "| run | knobs | reference | speed-up | worst deviation | all within | not within |\n";
   md += "|---|---|---|---:|---:|---|---|\n";
@@ -515,9 +739,14 @@ std::string accuracy_markdown(const Sweep& sweep, const ojson& report) {
 
 void write_accuracy(const Sweep& sweep, const fs::path& out, const ojson& rows) {
   if (!sweep.has_reference()) return;
-  const ojson report = accuracy_report(sweep, rows);
+  ojson archive;
+  const ojson report = accuracy_report(sweep, rows, &archive);
   write_file_atomically(out / "accuracy.json", report.dump(2) + "\n");
   write_file_atomically(out / "accuracy.md", accuracy_markdown(sweep, report));
+  if (sweep.accuracy.archive.empty()) return;
+  std::error_code ec;
+  fs::create_directories(sweep.accuracy.archive.parent_path(), ec);
+  write_file_atomically(sweep.accuracy.archive, archive_text(archive));
 }
 
 }  // namespace fluidbed::sweep

@@ -7,6 +7,13 @@
 //                      wall seconds per simulated second, speed-up, and per observable the value,
 //                      reference mean, standard deviation, noise, deviation in noise units, within
 //   OUT/accuracy.md    the same as tables
+//   ARCHIVE            with "accuracy": {"archive": FILE} in the sweep: every finished run's
+//                      observables, build and merged case (one line per run, for version
+//                      control). A run whose folder is not finished here counts from its archived
+//                      values while its case (case_differences) and the accuracy settings are
+//                      the same, so that a campaign spread over machines or sessions whose run
+//                      folders are gone keeps its seeds; an entry that no longer matches is
+//                      named in the report with the reason, and not used.
 //
 // Noise: a candidate is within the noise when |x - mean| <= 2 s sqrt(1 + 1/n), s the sample
 // standard deviation of the n reference seeds (the half-width of a 95 % prediction interval of one
@@ -39,9 +46,16 @@ struct RunObservables {
 //! Reads the observables of the run in `dir` (results.h5, its snapshots, summary.json).
 RunObservables read_observables(const std::filesystem::path& dir, const AccuracySettings& settings);
 
+//! The archive's form of a run's observables (S(t) to 6 significant digits), and back; a wrong
+//! type is an InputError naming `where` and the key.
+nlohmann::ordered_json observables_json(const RunObservables& o);
+RunObservables observables_from_json(const nlohmann::ordered_json& j, const std::string& where);
+
 //! The report: {"settings", "references": [...], "runs": [...]} (docs/accuracy.md lists every key).
-//! `rows` are table_rows() of the sweep (status, dir).
-nlohmann::ordered_json accuracy_report(const Sweep& sweep, const nlohmann::ordered_json& rows);
+//! `rows` are table_rows() of the sweep (status, dir). With `archive_out`, the sweep's archive as
+//! it is to be written (the finished runs' entries added or renewed).
+nlohmann::ordered_json accuracy_report(const Sweep& sweep, const nlohmann::ordered_json& rows,
+                                       nlohmann::ordered_json* archive_out = nullptr);
 
 std::string accuracy_markdown(const Sweep& sweep, const nlohmann::ordered_json& report);
 

@@ -79,6 +79,11 @@ std::vector<std::string> case_differences(const fs::path& dir, const nlohmann::j
   } catch (const std::exception&) {
     return {file.string() + " is not valid JSON"};
   }
+  return case_differences(stored, planned, run_on_to);
+}
+
+std::vector<std::string> case_differences(const nlohmann::json& stored, const nlohmann::json& planned,
+                                          std::optional<double>* run_on_to) {
   const std::string bed = "/particles/initial/file";
   nlohmann::json a = stored, b = planned;
   add_defaults_of_new_keys(a);  // as `fluidbed run --resume` completes a case from an earlier build

@@ -47,6 +47,9 @@ Case planned_case(const PlannedRun& plan);
 //! --resume DIR --set /time/end=T`), and `run_on_to`, when given, receives that end.
 std::vector<std::string> case_differences(const std::filesystem::path& dir, const nlohmann::json& planned,
                                           std::optional<double>* run_on_to = nullptr);
+//! The same for a case held elsewhere (`stored`: a results folder's case.json, or an archived run's).
+std::vector<std::string> case_differences(const nlohmann::json& stored, const nlohmann::json& planned,
+                                          std::optional<double>* run_on_to = nullptr);
 
 //! Where a planned run stands against its folder, as run_sweep and the Slurm backend see it.
 struct RunStatus {

@@ -386,8 +386,9 @@ class Reader {
   }
 
   void accuracy(const ojson& v, AccuracySettings& a) {
-    if (!keys(v, "/accuracy",
-              {"window_from_s", "frequency_min_window_s", "void_fraction_z_max_m", "void_fraction_bin_width"}))
+    if (!keys(
+            v, "/accuracy",
+            {"window_from_s", "frequency_min_window_s", "void_fraction_z_max_m", "void_fraction_bin_width", "archive"}))
       return;
     const auto take = [&](const char* key, double& target, bool zero_allowed) {
       if (!v.contains(key)) return;
@@ -402,6 +403,13 @@ class Reader {
     take("void_fraction_bin_width", a.void_fraction_bin_width, false);
     if (a.void_fraction_bin_width > 1.0)
       error("/accuracy/void_fraction_bin_width", "must be at most 1 (a void fraction lies in [0, 1])");
+    if (v.contains("archive")) {
+      const ojson& file = v.at("archive");
+      if (!file.is_string() || fs::path(file.get<std::string>()).extension() != ".json")
+        error("/accuracy/archive", "expected the path of a .json file, relative to the sweep file, got " + file.dump());
+      else
+        a.archive = (dir_ / file.get<std::string>()).lexically_normal();
+    }
   }
 
   void add_run(PlannedRun r, Sweep& s) {

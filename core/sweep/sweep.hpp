@@ -18,7 +18,7 @@
 // The error budget (docs/accuracy.md): a group with "reference": true holds the seed runs of the
 // reference settings; every other run is compared with the reference runs of the same case and
 // U/U_mf, or with the group that its group names in "compared_with". "accuracy": {...} at the top
-// sets the observables' window (AccuracySettings).
+// sets the observables' window and the archive of their values (AccuracySettings).
 //
 // Groups and case entries ({"file", "overlays", "set"}) may name "overlays" too. A run's case is
 // its case file and extends chain, then the overlays (the sweep's, the group's, the case's), then
@@ -56,6 +56,9 @@ struct AccuracySettings {
   double frequency_min_window_s = 3.0;  //!< no dominant frequency from a shorter window
   double void_fraction_z_max_m = 0.3;   //!< the cells below this height (the paper's Fig. 7)
   double void_fraction_bin_width = 0.05;
+  //! "archive": the file (absolute; empty: none) where the report keeps each finished run's
+  //! observables, so that a run whose folder is gone still counts (sweep/accuracy.hpp).
+  std::filesystem::path archive;
 };
 
 //! A loaded and validated sweep file.

@@ -952,6 +952,90 @@ TEST_CASE("compare: a reference group of seeds gives the noise floor, and each o
   CHECK_THAT(bad2.err, Catch::Contains("bad2.json: /groups/1/reference: expected true or false, got a string"));
 }
 
+TEST_CASE("compare: the archive keeps each finished run's observables, so that a run whose folder is gone counts") {
+  const fs::path dir = folder("archive");
+  write_tiny_case(dir, 0.03);
+  const std::string groups = R"("set": {"/particles/initial/file": "bed{seed}.h5"},
+    "groups": [
+      {"name": "seeds", "reference": true, "cases": {"tiny": "tiny.json"},
+       "sets": {"s1": {"/seed": 1}, "s2": {"/seed": 2}, "s3": {"/seed": 3}}},
+      {"name": "knob", "cases": {"tiny": "tiny.json"}, "sweep": {"/contact/restitution": [0.9]}}]})";
+  write(dir / "sweep.json",
+        R"({"name": "acc", "accuracy": {"window_from_s": 0.01, "archive": "results/acc.json"}, )" + groups);
+  const Result r = run_fluidbed({"compare", "sweep.json", "--jobs", "2", "--threads", "1", "--no-plots"}, dir);
+  INFO(r.err);
+  REQUIRE(r.rc == 0);
+  const fs::path out = dir / "runs" / "acc", archive = dir / "results" / "acc.json";
+  const json before = read_json(out / "accuracy.json");
+  REQUIRE(fs::exists(archive));
+  const std::string text = read_text_file(archive);
+  const json a = read_json(archive);
+  CHECK(a["sweep"] == "acc");
+  REQUIRE(a["runs"].size() == 4);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 4 + 5);  // one line per run
+  CHECK(a["runs"]["tiny_s1"]["case"]["seed"] == 1);
+  CHECK(a["runs"]["tiny_s1"]["git_commit"].is_string());
+  CHECK(before["runs"][0]["results"]["source"] == "folder");
+
+  // A second report with nothing new leaves the archive as it was (its dates included).
+  REQUIRE(run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir).rc == 0);
+  CHECK(read_text_file(archive) == text);
+
+  // Two folders gone (another machine, a lost disk): the report takes their values from the archive.
+  fs::remove_all(out / "runs" / "tiny_s1");
+  fs::remove_all(out / "runs" / "tiny_0.9");
+  const Result gone = run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir);
+  INFO(gone.err);
+  CHECK(gone.rc == 1);  // the table still says which runs did not run here
+  const json after = read_json(out / "accuracy.json");
+  CHECK(after["references"][0]["seeds"].size() == 3);
+  REQUIRE(after["references"][0]["seeds_from_archive"].size() == 1);
+  CHECK(after["references"][0]["seeds_from_archive"]["tiny_s1"]["archived"] == a["runs"]["tiny_s1"]["archived"]);
+  const json& knob = after["runs"][0];
+  CHECK(knob["results"]["source"] == "archive");
+  CHECK(knob["results"]["git_commit"] == a["runs"]["tiny_0.9"]["git_commit"]);
+  for (const char* name : {"bed_height_mean_m", "particle_speed_mean_m_s"}) {
+    INFO(name);
+    const json &was = before["runs"][0]["observables"][name], &now = knob["observables"][name];
+    CHECK(now["value"].get<double>() == was["value"].get<double>());
+    CHECK(now["deviation"].get<double>() == Approx(was["deviation"].get<double>()).epsilon(1e-12));
+  }
+  CHECK(read_json(archive)["runs"].size() == 4);  // nothing dropped
+  CHECK_THAT(read_text_file(out / "accuracy.md"), Catch::Contains("From the archive acc.json"));
+  CHECK_THAT(read_text_file(out / "accuracy.md"), Catch::Contains("- tiny_s1: archived \"20"));
+
+  // An archived run of another case is not used, and the report says why.
+  write(dir / "other.json", R"({"name": "acc", "accuracy": {"window_from_s": 0.01, "archive": "results/acc.json"},
+    "set": {"/particles/initial/file": "bed{seed}.h5"},
+    "groups": [{"name": "seeds", "reference": true, "cases": {"tiny": "tiny.json"},
+       "sets": {"s1": {"/seed": 1, "/contact/friction": 0.3}, "s2": {"/seed": 2}, "s3": {"/seed": 3}}}]})");
+  REQUIRE(run_fluidbed({"compare", "other.json", "--report", "--no-plots", "--out", "runs/acc"}, dir).rc == 1);
+  const json other = read_json(out / "accuracy.json");
+  CHECK(other["references"][0]["seeds"].size() == 2);
+  CHECK_THAT(other["references"][0]["archive_refused"]["tiny_s1"].get<std::string>(),
+             Catch::Contains("archived for another case (/contact/friction"));
+  // ... nor one archived with other accuracy settings.
+  write(dir / "window.json",
+        R"({"name": "acc", "accuracy": {"window_from_s": 0.02, "archive": "results/acc.json"}, )" + groups);
+  REQUIRE(run_fluidbed({"compare", "window.json", "--report", "--no-plots", "--out", "runs/acc"}, dir).rc == 1);
+  CHECK_THAT(read_json(out / "accuracy.json")["references"][0]["archive_refused"]["tiny_s1"].get<std::string>(),
+             Catch::Contains("archived with other accuracy settings"));
+
+  // Bad input: a damaged archive, an archive that is no .json path.
+  write(archive, "{\"runs\": {");
+  const Result damaged = run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir);
+  CHECK(damaged.rc == 2);
+  CHECK_THAT(damaged.err, Catch::Contains("acc.json: not valid JSON"));
+  write(archive, R"({"runs": {"tiny_s1": {"case": {}, "observables": {"bed_height_mean_m": "high"}}}})");
+  const Result typed = run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir);
+  CHECK(typed.rc == 2);
+  CHECK_THAT(typed.err, Catch::Contains("acc.json: /runs/tiny_s1/observables/bed_height_mean_m: expected a number"));
+  write(dir / "bad.json", R"({"accuracy": {"archive": 5}, )" + groups);
+  const Result bad = run_fluidbed({"compare", "bad.json", "--dry-run"}, dir);
+  CHECK(bad.rc == 2);
+  CHECK_THAT(bad.err, Catch::Contains("bad.json: /accuracy/archive: expected the path of a .json file"));
+}
+
 // ------------------------------------------------------------------------------ stability map
 
 TEST_CASE("stress: the variants of a case are classified, and each guard names its cause") {
