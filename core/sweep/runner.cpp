@@ -91,8 +91,11 @@ std::vector<std::string> case_differences(const nlohmann::json& stored, const nl
   if (a.contains(bed_ptr) && b.contains(bed_ptr)) b[bed_ptr] = a[bed_ptr];
   // Checkpointing by wall time does not change the results (the driver checkpoints only where a
   // run stays bit-identical): a resumed run may take another interval, or none.
-  for (nlohmann::json* j : {&a, &b})
+  // Nor does a description (documentation: an overlay's replaces the case's in the merged case).
+  for (nlohmann::json* j : {&a, &b}) {
     if (j->contains("output") && (*j)["output"].is_object()) (*j)["output"].erase("checkpoint_wall_interval");
+    if (j->is_object()) j->erase("description");
+  }
   const nlohmann::json::json_pointer end_ptr("/time/end");
   if (a.contains(end_ptr) && b.contains(end_ptr) && a[end_ptr].is_number() && b[end_ptr].is_number() &&
       b[end_ptr].get<double>() > a[end_ptr].get<double>()) {

@@ -981,7 +981,11 @@ TEST_CASE("compare: the archive keeps each finished run's observables, so that a
   REQUIRE(run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir).rc == 0);
   CHECK(read_text_file(archive) == text);
 
-  // Two folders gone (another machine, a lost disk): the report takes their values from the archive.
+  // Two folders gone (another machine, a lost disk): the report takes their values from the archive,
+  // also after the case's description was edited (documentation, not a difference).
+  json tiny = read_json(dir / "tiny.json");
+  tiny["description"] = "edited after the runs";
+  write(dir / "tiny.json", tiny.dump(2));
   fs::remove_all(out / "runs" / "tiny_s1");
   fs::remove_all(out / "runs" / "tiny_0.9");
   const Result gone = run_fluidbed({"compare", "sweep.json", "--report", "--no-plots"}, dir);
