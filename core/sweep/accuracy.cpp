@@ -164,25 +164,29 @@ std::vector<double> archived_numbers(const ojson& j, const char* key, const std:
   return out;
 }
 
+// The optional numbers of RunObservables, by their key in the archive.
+const std::vector<std::pair<const char*, std::optional<double> RunObservables::*>>& archived_scalars() {
+  static const std::vector<std::pair<const char*, std::optional<double> RunObservables::*>> list{
+      {"pressure_drop_mean_pa", &RunObservables::pressure_drop_mean_pa},
+      {"pressure_drop_std_pa", &RunObservables::pressure_drop_std_pa},
+      {"pressure_drop_frequency_hz", &RunObservables::pressure_drop_frequency_hz},
+      {"bed_height_mean_m", &RunObservables::bed_height_mean_m},
+      {"particle_speed_mean_m_s", &RunObservables::particle_speed_mean_m_s},
+      {"axis_vertical_abs_cos_mean", &RunObservables::axis_vertical_abs_cos_mean},
+      {"t95_s", &RunObservables::t95_s},
+      {"t80_s", &RunObservables::t80_s},
+      {"wall_seconds_per_simulated_second", &RunObservables::wall_seconds_per_simulated_second},
+      {"threads", &RunObservables::threads}};
+  return list;
+}
+
 }  // namespace
 
 ojson observables_json(const RunObservables& o) {
   ojson j;
   j["window_from_s"] = o.window_from_s;
   j["window_to_s"] = o.window_to_s;
-  for (const auto& [key, member] :
-       std::initializer_list<std::pair<const char*, std::optional<double> RunObservables::*>>{
-           {"pressure_drop_mean_pa", &RunObservables::pressure_drop_mean_pa},
-           {"pressure_drop_std_pa", &RunObservables::pressure_drop_std_pa},
-           {"pressure_drop_frequency_hz", &RunObservables::pressure_drop_frequency_hz},
-           {"bed_height_mean_m", &RunObservables::bed_height_mean_m},
-           {"particle_speed_mean_m_s", &RunObservables::particle_speed_mean_m_s},
-           {"axis_vertical_abs_cos_mean", &RunObservables::axis_vertical_abs_cos_mean},
-           {"t95_s", &RunObservables::t95_s},
-           {"t80_s", &RunObservables::t80_s},
-           {"wall_seconds_per_simulated_second", &RunObservables::wall_seconds_per_simulated_second},
-           {"threads", &RunObservables::threads}})
-    j[key] = optional(o.*member);
+  for (const auto& [key, member] : archived_scalars()) j[key] = optional(o.*member);
   j["mixing_entropy"] = {{"time", rounded(o.mixing_entropy.time)}, {"value", rounded(o.mixing_entropy.value)}};
   j["void_fraction_histogram"] = o.void_fraction_histogram;
   return j;
@@ -193,16 +197,7 @@ RunObservables observables_from_json(const ojson& j, const std::string& where) {
   RunObservables o;
   o.window_from_s = archived_number(j, "window_from_s", where).value_or(0.0);
   o.window_to_s = archived_number(j, "window_to_s", where).value_or(0.0);
-  o.pressure_drop_mean_pa = archived_number(j, "pressure_drop_mean_pa", where);
-  o.pressure_drop_std_pa = archived_number(j, "pressure_drop_std_pa", where);
-  o.pressure_drop_frequency_hz = archived_number(j, "pressure_drop_frequency_hz", where);
-  o.bed_height_mean_m = archived_number(j, "bed_height_mean_m", where);
-  o.particle_speed_mean_m_s = archived_number(j, "particle_speed_mean_m_s", where);
-  o.axis_vertical_abs_cos_mean = archived_number(j, "axis_vertical_abs_cos_mean", where);
-  o.t95_s = archived_number(j, "t95_s", where);
-  o.t80_s = archived_number(j, "t80_s", where);
-  o.wall_seconds_per_simulated_second = archived_number(j, "wall_seconds_per_simulated_second", where);
-  o.threads = archived_number(j, "threads", where);
+  for (const auto& [key, member] : archived_scalars()) o.*member = archived_number(j, key, where);
   if (j.contains("mixing_entropy")) {
     const auto& m = j.at("mixing_entropy");
     if (!m.is_object()) throw InputError(where + "/mixing_entropy: expected {\"time\": [...], \"value\": [...]}");
@@ -222,14 +217,6 @@ ojson settings_json(const AccuracySettings& a) {
           {"frequency_min_window_s", a.frequency_min_window_s},
           {"void_fraction_z_max_m", a.void_fraction_z_max_m},
           {"void_fraction_bin_width", a.void_fraction_bin_width}};
-}
-
-ojson read_json_or_null(const fs::path& file) {
-  try {
-    return ojson::parse(read_text_file(file));
-  } catch (const std::exception&) {
-    return nullptr;
-  }
 }
 
 // The archive file: {"sweep", "note", "runs": {name: entry}}; none yet is an empty one, a damaged one an InputError.
@@ -469,12 +456,12 @@ ojson accuracy_report(const Sweep& sweep, const ojson& rows, ojson* archive_out)
       observed[i] = read_observables(dir, sweep.accuracy);
       provenance[i] = {{"source", "folder"}};
       if (archive_file.empty() || !observed[i]->problem.empty()) continue;
-      const ojson manifest = read_json_or_null(dir / io::names::manifest);
+      const ojson manifest = read_json_file(dir / io::names::manifest);
       ojson entry;
       entry["git_commit"] = manifest.is_object() ? manifest.value("git_commit", ojson(nullptr)) : ojson(nullptr);
       entry["git_dirty"] = manifest.is_object() ? manifest.value("git_dirty", ojson(nullptr)) : ojson(nullptr);
       entry["settings"] = settings_now;
-      entry["case"] = read_json_or_null(dir / io::names::case_json);
+      entry["case"] = read_json_file(dir / io::names::case_json);
       entry["observables"] = observables_json(*observed[i]);
       const bool same = archived.contains(r.name) && archived[r.name].is_object() &&
                         archived[r.name].value("case", ojson()) == entry["case"] &&
@@ -527,11 +514,8 @@ ojson accuracy_report(const Sweep& sweep, const ojson& rows, ojson* archive_out)
 
   ojson report;
   report["sweep"] = sweep.name;
-  report["settings"] = {{"window_from_s", sweep.accuracy.window_from_s},
-                        {"frequency_min_window_s", sweep.accuracy.frequency_min_window_s},
-                        {"void_fraction_z_max_m", sweep.accuracy.void_fraction_z_max_m},
-                        {"void_fraction_bin_width", sweep.accuracy.void_fraction_bin_width},
-                        {"noise", "2 s sqrt(1 + 1/n), s the reference seeds' sample standard deviation"}};
+  report["settings"] = settings_now;
+  report["settings"]["noise"] = "2 s sqrt(1 + 1/n), s the reference seeds' sample standard deviation";
 
   // The reference groups, split by case and U/U_mf: each (group, case, U) is one reference.
   struct Reference {

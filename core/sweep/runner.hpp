@@ -42,9 +42,10 @@ Case planned_case(const PlannedRun& plan);
 
 //! The differences between the case stored in a results folder (case.json) and `planned`, as
 //! "<pointer> (folder: <value>, sweep: <value>)" items; the bed file's path (made absolute when
-//! the run starts), the wall-time checkpoint interval and the top-level description are not compared. Empty if they agree or the folder has no case.json. A later
-//! /time/end in `planned` is not a difference either: the run is run on to it (`fluidbed run
-//! --resume DIR --set /time/end=T`), and `run_on_to`, when given, receives that end.
+//! the run starts), the wall-time checkpoint interval and the top-level description are not
+//! compared. Empty if they agree or the folder has no case.json. A later /time/end in `planned`
+//! is not a difference either: the run is run on to it (`fluidbed run --resume DIR --set
+//! /time/end=T`), and `run_on_to`, when given, receives that end.
 std::vector<std::string> case_differences(const std::filesystem::path& dir, const nlohmann::json& planned,
                                           std::optional<double>* run_on_to = nullptr);
 //! The same for a case held elsewhere (`stored`: a results folder's case.json, or an archived run's).

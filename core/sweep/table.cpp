@@ -11,7 +11,6 @@
 #include "io/results.hpp"
 
 namespace fluidbed::sweep {
-namespace {
 
 namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
@@ -25,6 +24,8 @@ ojson read_json_file(const fs::path& file) {
     return nullptr;
   }
 }
+
+namespace {
 
 ojson at_or_null(const ojson& j, const std::string& pointer) {
   const ojson::json_pointer p(pointer);

@@ -17,6 +17,10 @@ namespace fluidbed::sweep {
 //! "2026-12-17 20:17 UTC": when a table or report was written.
 std::string utc_now();
 
+//! A results folder's JSON file (summary.json, case.json, manifest.json); null if it is missing or
+//! not valid JSON.
+nlohmann::ordered_json read_json_file(const std::filesystem::path& file);
+
 //! One row per run, in sweep order; keys (in this order): run, case, group, u_over_umf, status
 //! (finished, failed, stopped, refused, not run), action (this invocation: ran, resumed, skipped,
 //! refused, interrupted, not run), exit_code, error, simulated_time_s, end_time_s, t95_s,
